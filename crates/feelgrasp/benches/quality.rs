@@ -16,7 +16,9 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use feelgrasp::grasp::{ContactSpec, GraspSpec};
-use feelgrasp::quality::support::V6;
+use feelgrasp::quality::{
+    epsilon_l1_of, force_closure, origin_strictly_inside, volume_of, GraspWrenches,
+};
 use feelgrasp::Grasp;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -80,22 +82,26 @@ fn random_grasp(rng: &mut ChaCha8Rng) -> Grasp {
 }
 
 /// A grasp and its primitive wrenches, built once.
-struct Case {
-    grasp: Grasp,
-    wrenches: Vec<V6>,
+struct Case<'g> {
+    grasp: &'g Grasp,
+    prepared: GraspWrenches<'g>,
     closed: bool,
 }
 
-fn cases() -> Vec<Case> {
+fn grasps() -> Vec<Grasp> {
     let mut rng = ChaCha8Rng::seed_from_u64(SEED);
-    (0..GRASPS)
-        .map(|_| {
-            let grasp = random_grasp(&mut rng);
-            let wrenches = grasp.all_primitive_wrenches();
-            let closed = feelgrasp::quality::origin_strictly_inside(&wrenches).expect("a verdict");
+    (0..GRASPS).map(|_| random_grasp(&mut rng)).collect()
+}
+
+fn cases(grasps: &[Grasp]) -> Vec<Case<'_>> {
+    grasps
+        .iter()
+        .map(|grasp| {
+            let prepared = GraspWrenches::new(grasp);
+            let closed = origin_strictly_inside(prepared.points()).expect("a verdict");
             Case {
                 grasp,
-                wrenches,
+                prepared,
                 closed,
             }
         })
@@ -103,7 +109,8 @@ fn cases() -> Vec<Case> {
 }
 
 fn quality(c: &mut Criterion) {
-    let all = cases();
+    let grasps = grasps();
+    let all = cases(&grasps);
     let closed: Vec<&Case> = all.iter().filter(|k| k.closed).collect();
     let mixed: Vec<&Case> = all.iter().collect();
     eprintln!(
@@ -134,25 +141,34 @@ fn quality(c: &mut Criterion) {
         });
     };
 
-    let eps = |k: &Case| feelgrasp::quality::epsilon_l1_of(&k.wrenches).unwrap_or(-1.0);
+    // The grasp-level measures, wrenches built beforehand: three hard
+    // fingers go through the contact-plane test first.
+    let eps = |k: &Case| k.prepared.epsilon_l1().unwrap_or(-1.0);
     run("epsilon_l1/mixed", &mixed, &eps);
     run("epsilon_l1/force_closed", &closed, &eps);
     run("verdict/mixed", &mixed, &|k| {
+        f64::from(u8::from(force_closure(k.grasp).unwrap_or(false)))
+    });
+    // The general 6-D method alone, on the same wrenches.
+    let eps6 = |k: &Case| epsilon_l1_of(k.prepared.points()).unwrap_or(-1.0);
+    run("epsilon_l1_6d/mixed", &mixed, &eps6);
+    run("epsilon_l1_6d/force_closed", &closed, &eps6);
+    run("verdict_6d/mixed", &mixed, &|k| {
         f64::from(u8::from(
-            feelgrasp::quality::origin_strictly_inside(&k.wrenches).unwrap_or(false),
+            origin_strictly_inside(k.prepared.points()).unwrap_or(false),
         ))
     });
     run("epsilon_linf/mixed", &mixed, &|k| {
-        feelgrasp::quality::epsilon_linf(&k.grasp).unwrap_or(-1.0)
+        feelgrasp::quality::epsilon_linf(k.grasp).unwrap_or(-1.0)
     });
     run("volume_l1/force_closed", &small_closed, &|k| {
-        feelgrasp::quality::volume_of(&k.wrenches).unwrap_or(-1.0)
+        volume_of(k.prepared.points()).unwrap_or(-1.0)
     });
     run("force_closure_lp/mixed", &small_mixed, &|k| {
-        feelgrasp::closure::force_closure_lp(&k.grasp).margin
+        feelgrasp::closure::force_closure_lp(k.grasp).margin
     });
     run("force_closure_socp/mixed", &small_mixed, &|k| {
-        feelgrasp::closure::force_closure_socp(&k.grasp).margin
+        feelgrasp::closure::force_closure_socp(k.grasp).margin
     });
     g.finish();
 }

@@ -166,7 +166,8 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
         ..GraspAnalysis::default()
     };
     let frictionless = grasp.model == ContactModel::Frictionless;
-    let wrenches = grasp.all_primitive_wrenches();
+    let prepared = quality::GraspWrenches::new(grasp);
+    let wrenches = prepared.points();
     if options.rank {
         out.rank = Some(if frictionless {
             form_closure_rank(grasp)
@@ -207,8 +208,7 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
     if options.form_closure {
         out.form_closure = form.map(|f| f.verdict);
     }
-    let eps =
-        (options.epsilon_l1 || options.force_closure).then(|| quality::epsilon_l1_of(&wrenches));
+    let eps = (options.epsilon_l1 || options.force_closure).then(|| prepared.epsilon_l1());
     if options.epsilon_l1 {
         out.epsilon_l1 = Some(match &eps {
             Some(Ok(e)) => Some(*e),
@@ -243,7 +243,8 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
     }
     if options.volume_l1 {
         out.volume_l1 = Some(
-            quality::volume_of(&wrenches)
+            prepared
+                .volume_l1()
                 .map_err(|e| {
                     out.errors.push(format!("volume_l1: {e}"));
                 })

@@ -10,12 +10,15 @@
 //! - [`force`]: force closure with linearised cones (an LP) and the exact
 //!   second-order cones (an SOCP).
 //! - [`friction`]: the tangent basis and the linearised cone.
+//! - [`three_contact`]: force closure of three hard fingers, decided in the
+//!   plane of the contacts (fast, and says why a grasp fails).
 
 pub mod force;
 pub mod form;
 pub mod friction;
 mod lp;
 pub mod reciprocal;
+pub mod three_contact;
 pub mod twist_cone;
 
 pub use force::{force_closure_lp, force_closure_socp, ClosureTest};
@@ -25,6 +28,7 @@ pub use lp::strictly_positive_combination;
 pub use reciprocal::{
     classify_twist, contrary_pairs, mutually_contrary, reciprocal_matrix, TwistRelation,
 };
+pub use three_contact::{three_contact_closure, ThreeContact};
 pub use twist_cone::{compatible_twists, equilibrium, CompatibleTwists};
 
 use serde::Serialize;

@@ -24,6 +24,8 @@ pub mod support;
 
 use nalgebra::Matrix6;
 
+use crate::closure::{three_contact_closure, ThreeContact};
+use crate::contact::ContactModel;
 use crate::error::QualityError;
 use crate::grasp::Grasp;
 use crate::linalg::singular_values;
@@ -86,16 +88,80 @@ pub fn origin_strictly_inside(points: &[V6]) -> Result<bool, QualityError> {
     }
 }
 
+/// The answer of the contact-plane test for three hard fingers
+/// ([`three_contact_closure`]), when it has one.
+fn three_contact_verdict(grasp: &Grasp) -> Option<bool> {
+    if grasp.model != ContactModel::Hard || grasp.contacts.len() != 3 {
+        return None;
+    }
+    match three_contact_closure(&grasp.contacts, grasp.edges, grasp.torque_scale) {
+        ThreeContact::Closed { .. } => Some(true),
+        ThreeContact::PlaneMissesCone { .. } | ThreeContact::NoInternalForce => Some(false),
+        ThreeContact::Undecided => None,
+    }
+}
+
 /// Force closure with linearised cones, decided geometrically: the origin is
-/// strictly inside the hull of the primitive wrenches. Agrees with
-/// [`crate::closure::force_closure_lp`], much faster.
+/// strictly inside the hull of the primitive wrenches (equivalently,
+/// epsilon L1 `> 0`). Three hard fingers are decided in the plane of the
+/// contacts when that test is clear, without building the wrenches. Agrees
+/// with [`crate::closure::force_closure_lp`], much faster.
 pub fn force_closure(grasp: &Grasp) -> Result<bool, QualityError> {
-    origin_strictly_inside(&grasp.all_primitive_wrenches())
+    match three_contact_verdict(grasp) {
+        Some(verdict) => Ok(verdict),
+        None => origin_strictly_inside(&grasp.all_primitive_wrenches()),
+    }
 }
 
 /// The Ferrari–Canny epsilon, L1 form.
 pub fn epsilon_l1(grasp: &Grasp) -> Result<f64, QualityError> {
+    if three_contact_verdict(grasp) == Some(false) {
+        return Ok(0.0);
+    }
     epsilon_l1_of(&grasp.all_primitive_wrenches())
+}
+
+/// A grasp with its primitive wrenches, built once for several measures.
+pub struct GraspWrenches<'g> {
+    grasp: &'g Grasp,
+    points: Vec<V6>,
+}
+
+impl<'g> GraspWrenches<'g> {
+    /// The grasp's primitive wrenches ([`Grasp::all_primitive_wrenches`]).
+    pub fn new(grasp: &'g Grasp) -> Self {
+        GraspWrenches {
+            grasp,
+            points: grasp.all_primitive_wrenches(),
+        }
+    }
+
+    /// The wrenches.
+    pub fn points(&self) -> &[V6] {
+        &self.points
+    }
+
+    /// [`force_closure`] of the grasp.
+    pub fn force_closure(&self) -> Result<bool, QualityError> {
+        match three_contact_verdict(self.grasp) {
+            Some(verdict) => Ok(verdict),
+            None => origin_strictly_inside(&self.points),
+        }
+    }
+
+    /// [`epsilon_l1`] of the grasp: zero at once when the contact-plane
+    /// test refutes closure, else the exact method on the wrenches.
+    pub fn epsilon_l1(&self) -> Result<f64, QualityError> {
+        if three_contact_verdict(self.grasp) == Some(false) {
+            return Ok(0.0);
+        }
+        epsilon_l1_of(&self.points)
+    }
+
+    /// [`volume_l1`] of the grasp.
+    pub fn volume_l1(&self) -> Result<f64, QualityError> {
+        volume_of(&self.points)
+    }
 }
 
 /// The Ferrari–Canny epsilon, Linf form: distance from the origin to the

@@ -1,0 +1,402 @@
+//! Force closure of three hard-finger contacts, decided in the plane of the
+//! contacts — the case of a three-fingered hand such as the PAMH.
+//!
+//! Three point contacts at non-collinear points `p_0, p_1, p_2` can exert any
+//! wrench, so their primitive wrenches span `R^6`, and the grasp is
+//! force-closed exactly when some *internal* force (one with zero net
+//! wrench) has every contact force strictly inside its friction cone. The
+//! internal forces of three contacts are the squeezes along the sides of
+//! their triangle (Yoshikawa and Nagai, IEEE TRA 7(1), 1991):
+//!
+//! `f_i = sum_{j != i} t_ij (p_j - p_i)`, `t_ij = t_ji`,
+//!
+//! three numbers `t = (t_01, t_02, t_12)` (net force and net moment vanish by
+//! the antisymmetry of `p_j - p_i` and of `p_i x p_j`). So every contact force
+//! lies in the contact plane, and contact `i` asks that plane to meet the
+//! interior of its cone in a *wedge* (Li, Liu and Cai, IEEE TRA 19(1), 2003).
+//! With the linearised cone of `m` edges (DESIGN conventions: edge angles
+//! `a_k = 2 pi k / m`), `f` is strictly inside iff for every side `k`, at
+//! mid-angle `phi_k = (2k + 1) pi / m`,
+//!
+//! `mu cos(pi / m) (f . n) - cos(phi_k) (f . t1) - sin(phi_k) (f . t2) > 0`.
+//!
+//! Written in the two numbers of `t` that contact `i` uses, these are `m`
+//! half-planes through the origin of `R^2`; their intersection is a wedge
+//! bounded by two of them, or empty (the plane misses the cone). The three
+//! wedges give six half-spaces of `R^3`, and a strictly feasible `t` exists
+//! iff the origin lies outside the hull of their unit normals (Gordan's
+//! alternative), decided by the nearest point of that hull (Wolfe's method
+//! in three dimensions), which is also the `t` of largest margin.
+//!
+//! The test answers in about a third of the time of the general 6-D inside
+//! test and says *why* a grasp fails. It certifies closure only with a clear
+//! margin (see [`CLOSED_MARGIN`]) and says [`ThreeContact::Undecided`] near
+//! the boundary or for nearly collinear contacts, where the exact 6-D method
+//! decides; so its answers agree with the epsilon's `> 0` (see
+//! `quality::EPSILON_ZERO`).
+
+// Index loops read as the formulas of these small dense kernels.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::{Vector2, Vector3};
+
+use super::friction::tangent_basis;
+use crate::contact::Contact;
+
+type V2 = Vector2<f64>;
+type V3 = Vector3<f64>;
+
+/// Smallest margin certified as closed: the distance of each contact force
+/// from its cone's boundary, over the largest contact force.
+pub const CLOSED_MARGIN: f64 = 1e-4;
+/// Smallest height of the contact triangle over its longest side, and over
+/// the torque scale, for which the test certifies closure (below it the
+/// wrenches are nearly 5-dimensional and the exact method decides).
+pub const MIN_TRIANGLE_HEIGHT: f64 = 1e-3;
+/// Sine of an angle below which a 2-D orientation counts as undecided.
+const ORIENT_TOL: f64 = 1e-12;
+/// Largest number of cone edges the test handles (more: undecided).
+const MAX_EDGES: usize = 4096;
+
+/// The answer of [`three_contact_closure`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ThreeContact {
+    /// Force-closed: an internal force holds every contact force inside its
+    /// cone with this margin (distance to the cone's boundary over the
+    /// largest contact force).
+    Closed {
+        /// The margin, at least [`CLOSED_MARGIN`].
+        margin: f64,
+    },
+    /// Not force-closed: the plane of the three contacts meets this
+    /// contact's friction cone only at its apex, so no force in the plane
+    /// (and every internal force lies in it) is inside the cone.
+    PlaneMissesCone {
+        /// Index of the contact.
+        contact: usize,
+    },
+    /// Not force-closed: each contact's wedge is open, but no internal force
+    /// lies in all three at once.
+    NoInternalForce,
+    /// Too near the boundary, a degenerate triangle, a cone without
+    /// interior, or not three contacts: use the general test.
+    Undecided,
+}
+
+fn cross2(a: &V2, b: &V2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// `|a x b| <= ORIENT_TOL |a| |b|`, without square roots.
+fn nearly_parallel(cross: f64, a: &V2, b: &V2) -> bool {
+    cross * cross <= ORIENT_TOL * ORIENT_TOL * a.norm_squared() * b.norm_squared()
+}
+
+/// The wedge `{x : h_k . x > 0 for all k}` of `R^2`.
+enum Wedge {
+    /// Bounded by the two constraints whose normals are given.
+    Between(V2, V2),
+    /// Empty.
+    Empty,
+    /// An orientation too close to call.
+    Undecided,
+}
+
+/// The normals `h_k` positively span an arc of the circle of less than pi
+/// exactly when the wedge is open; its ends bound the wedge. The arc
+/// `lo -> hi` (counter-clockwise) grows one normal at a time.
+fn wedge(mut h: impl Iterator<Item = V2>) -> Wedge {
+    let Some(first) = h.next() else {
+        return Wedge::Undecided;
+    };
+    let (mut lo, mut hi) = (first, first);
+    for g in h {
+        let a = cross2(&lo, &g); // > 0: g counter-clockwise of lo
+        let b = cross2(&g, &hi); // > 0: g clockwise of hi
+                                 // A normal along an end of the arc repeats that constraint; one
+                                 // opposite an end would close the arc to pi: too close to call.
+        if nearly_parallel(a, &lo, &g) {
+            if lo.dot(&g) > 0.0 {
+                continue;
+            }
+            return Wedge::Undecided;
+        }
+        if nearly_parallel(b, &g, &hi) {
+            if hi.dot(&g) > 0.0 {
+                continue;
+            }
+            return Wedge::Undecided;
+        }
+        if a > 0.0 && b > 0.0 {
+            continue; // inside the arc
+        }
+        if a < 0.0 && b > 0.0 {
+            lo = g; // extends the arc clockwise, still under pi
+        } else if a > 0.0 && b < 0.0 {
+            hi = g; // extends it counter-clockwise
+        } else {
+            return Wedge::Empty; // the arc would reach pi
+        }
+    }
+    Wedge::Between(lo, hi)
+}
+
+/// The nearest point to the origin of the hull of a few 3-D points.
+enum Nearest {
+    /// The nearest point (not the origin).
+    Point(V3),
+    /// The origin is inside: four points hold it with positive weights.
+    Origin,
+    /// Degenerate or stalled.
+    Unknown,
+}
+
+/// Wolfe's method (Wolfe 1976) in `R^3`: a corral of up to four points.
+fn nearest_point(points: &[V3]) -> Nearest {
+    let start = (0..points.len())
+        .min_by(|&i, &j| {
+            points[i]
+                .norm_squared()
+                .total_cmp(&points[j].norm_squared())
+        })
+        .unwrap_or(0);
+    let (mut corral, mut index, mut weight) = ([V3::zeros(); 4], [usize::MAX; 4], [0.0f64; 4]);
+    corral[0] = points[start];
+    index[0] = start;
+    weight[0] = 1.0;
+    let mut k = 1;
+    let mut x = corral[0];
+    for _ in 0..64 {
+        let xx = x.norm_squared();
+        let (mut j, mut low) = (0, f64::INFINITY);
+        for (i, p) in points.iter().enumerate() {
+            let h = x.dot(p);
+            if h < low {
+                low = h;
+                j = i;
+            }
+        }
+        // x is nearest when no point lies below its plane (unit points: an
+        // absolute tolerance), or when the lowest is already in the corral.
+        if low >= xx - 1e-13 || index[..k].contains(&j) {
+            return Nearest::Point(x);
+        }
+        if k == 4 {
+            return Nearest::Unknown;
+        }
+        corral[k] = points[j];
+        index[k] = j;
+        weight[k] = 0.0;
+        k += 1;
+        // Minor cycle: move to the corral's nearest affine point, dropping
+        // points whose weights would turn negative.
+        loop {
+            let mut alpha = [0.0f64; 4];
+            if !affine_nearest(&corral[..k], &mut alpha) {
+                return Nearest::Unknown;
+            }
+            if alpha[..k].iter().all(|&a| a > 1e-14) {
+                weight[..k].copy_from_slice(&alpha[..k]);
+                break;
+            }
+            let mut theta = 1.0f64;
+            for i in 0..k {
+                if alpha[i] <= 1e-14 {
+                    theta = theta.min(weight[i] / (weight[i] - alpha[i]));
+                }
+            }
+            let before = k;
+            let mut i = 0;
+            while i < k {
+                let w = (1.0 - theta) * weight[i] + theta * alpha[i];
+                if w <= 1e-14 {
+                    k -= 1;
+                    corral[i] = corral[k];
+                    index[i] = index[k];
+                    weight[i] = weight[k];
+                    alpha[i] = alpha[k];
+                } else {
+                    weight[i] = w;
+                    i += 1;
+                }
+            }
+            if k == before || k == 0 {
+                return Nearest::Unknown;
+            }
+            let total: f64 = weight[..k].iter().sum();
+            weight[..k].iter_mut().for_each(|w| *w /= total);
+        }
+        x = V3::zeros();
+        for i in 0..k {
+            x += corral[i] * weight[i];
+        }
+        if k == 4 {
+            // Four affinely independent points with positive weights: their
+            // affine nearest point is the origin itself.
+            return if x.norm_squared() <= 1e-24 {
+                Nearest::Origin
+            } else {
+                Nearest::Unknown
+            };
+        }
+    }
+    Nearest::Unknown
+}
+
+/// Weights (summing to 1) of the point of the affine hull of `c` nearest
+/// the origin: `y = c_0 + D b` with `D^T D b = -D^T c_0`, `D = [c_i - c_0]`.
+fn affine_nearest(c: &[V3], alpha: &mut [f64; 4]) -> bool {
+    let n = c.len() - 1;
+    let mut gram = nalgebra::Matrix3::<f64>::identity();
+    let mut rhs = V3::zeros();
+    let d = [c[1.min(n)] - c[0], c[2.min(n)] - c[0], c[3.min(n)] - c[0]];
+    for i in 0..n {
+        for j in 0..n {
+            gram[(i, j)] = d[i].dot(&d[j]);
+        }
+        rhs[i] = -d[i].dot(&c[0]);
+    }
+    let Some(chol) = gram.cholesky() else {
+        return false;
+    };
+    let b = chol.solve(&rhs);
+    alpha[0] = 1.0 - b.iter().take(n).sum::<f64>();
+    alpha[1..=n].copy_from_slice(&b.as_slice()[..n]);
+    alpha.iter().all(|a| a.is_finite())
+}
+
+/// `cos` and `sin` of the half step `pi / m` and of the step `2 pi / m`.
+struct MidAngles {
+    edges: usize,
+    half: (f64, f64),
+    step: (f64, f64),
+}
+
+impl MidAngles {
+    fn of(edges: usize) -> MidAngles {
+        let m = edges as f64;
+        let (s, c) = (std::f64::consts::PI / m).sin_cos();
+        let (s2, c2) = (2.0 * std::f64::consts::PI / m).sin_cos();
+        MidAngles {
+            edges,
+            half: (c, s),
+            step: (c2, s2),
+        }
+    }
+}
+
+/// Contact `i`'s cone sides in its two coordinates of `t`: the side at
+/// mid-angle `phi_k` has inward normal `nu_k = mu cos(pi/m) n - cos(phi_k) t1
+/// - sin(phi_k) t2`, and `f = x u + y v` meets it in `(nu_k . u, nu_k . v)`.
+struct Sides {
+    /// `mu cos(pi / m) (u . n, v . n)`.
+    normal: V2,
+    /// `(u . t1, v . t1)` and `(u . t2, v . t2)`.
+    t1: V2,
+    t2: V2,
+    /// `|nu_k|`, the same for every side.
+    side_norm: f64,
+}
+
+impl Sides {
+    fn of(c: &Contact, p: &[V3; 3], i: usize, angles: &MidAngles) -> Sides {
+        let (_, (a, b)) = SLOTS[i];
+        let (t1, t2) = tangent_basis(&c.normal);
+        let (u, v) = (p[a] - p[i], p[b] - p[i]);
+        let mc = c.mu * angles.half.0;
+        Sides {
+            normal: V2::new(u.dot(&c.normal), v.dot(&c.normal)) * mc,
+            t1: V2::new(u.dot(&t1), v.dot(&t1)),
+            t2: V2::new(u.dot(&t2), v.dot(&t2)),
+            side_norm: (mc * mc + 1.0).sqrt(),
+        }
+    }
+
+    /// The `m` side normals in `R^2`, the mid-angles turned by rotation.
+    fn normals<'a>(&'a self, angles: &'a MidAngles) -> impl Iterator<Item = V2> + 'a {
+        let (c2, s2) = angles.step;
+        (0..angles.edges).scan(angles.half, move |(c, s), _| {
+            let h = self.normal - self.t1 * *c - self.t2 * *s;
+            (*c, *s) = (*c * c2 - *s * s2, *s * c2 + *c * s2);
+            Some(h)
+        })
+    }
+}
+
+/// The two slots of `t = (t_01, t_02, t_12)` that contact `i` uses, and the
+/// other two contacts, in order: `f_i = t[s.0] (p_a - p_i) + t[s.1] (p_b - p_i)`.
+const SLOTS: [((usize, usize), (usize, usize)); 3] =
+    [((0, 1), (1, 2)), ((0, 2), (0, 2)), ((1, 2), (0, 1))];
+
+/// Decides force closure of three hard-finger contacts with linearised
+/// cones of `edges` edges (see the module docs). `torque_scale` is the
+/// grasp's `L`, used only to decide when the triangle is too thin to certify.
+pub fn three_contact_closure(
+    contacts: &[Contact],
+    edges: usize,
+    torque_scale: f64,
+) -> ThreeContact {
+    let [c0, c1, c2] = contacts else {
+        return ThreeContact::Undecided;
+    };
+    let cs = [c0, c1, c2];
+    let finite = |v: &V3| v.iter().all(|x| x.is_finite());
+    if !(3..=MAX_EDGES).contains(&edges)
+        || !torque_scale.is_finite()
+        || cs
+            .iter()
+            .any(|c| !(c.mu > 0.0 && c.mu.is_finite() && finite(&c.point) && finite(&c.normal)))
+    {
+        return ThreeContact::Undecided;
+    }
+    let p = [c0.point, c1.point, c2.point];
+    let angles = MidAngles::of(edges);
+    let sides = [0, 1, 2].map(|i| Sides::of(cs[i], &p, i, &angles));
+    let mut bounds = [V3::zeros(); 6];
+    for (i, s) in sides.iter().enumerate() {
+        let (lo, hi) = match wedge(s.normals(&angles)) {
+            Wedge::Between(lo, hi) => (lo, hi),
+            Wedge::Empty => return ThreeContact::PlaneMissesCone { contact: i },
+            Wedge::Undecided => return ThreeContact::Undecided,
+        };
+        let slots = SLOTS[i].0;
+        for (slot, w) in [(2 * i, lo), (2 * i + 1, hi)] {
+            let mut g = V3::zeros();
+            g[slots.0] = w.x;
+            g[slots.1] = w.y;
+            bounds[slot] = g / w.norm();
+        }
+    }
+    let t = match nearest_point(&bounds) {
+        Nearest::Point(x) => x,
+        Nearest::Origin => return ThreeContact::NoInternalForce,
+        Nearest::Unknown => return ThreeContact::Undecided,
+    };
+    // Certify with the contact forces themselves: each one's distance from
+    // its cone's boundary (the smallest side value over the side normal's
+    // length), over the largest force.
+    let (mut slack, mut largest) = (f64::INFINITY, 0.0f64);
+    for (i, s) in sides.iter().enumerate() {
+        let (slots, (a, b)) = SLOTS[i];
+        let (x, y) = (t[slots.0], t[slots.1]);
+        largest = largest.max(((p[a] - p[i]) * x + (p[b] - p[i]) * y).norm());
+        for h in s.normals(&angles) {
+            slack = slack.min((h.x * x + h.y * y) / s.side_norm);
+        }
+    }
+    let margin = slack / largest;
+    // The triangle's height over its longest side, and over L.
+    let sides_len = [
+        (p[1] - p[0]).norm(),
+        (p[2] - p[0]).norm(),
+        (p[2] - p[1]).norm(),
+    ];
+    let longest = sides_len.iter().copied().fold(0.0, f64::max);
+    let height = (p[1] - p[0]).cross(&(p[2] - p[0])).norm() / longest;
+    let well_shaped = height >= MIN_TRIANGLE_HEIGHT * longest.max(torque_scale);
+    if margin.is_finite() && margin >= CLOSED_MARGIN && well_shaped {
+        ThreeContact::Closed { margin }
+    } else {
+        ThreeContact::Undecided
+    }
+}
