@@ -28,7 +28,9 @@ pub use lp::strictly_positive_combination;
 pub use reciprocal::{
     classify_twist, contrary_pairs, mutually_contrary, reciprocal_matrix, TwistRelation,
 };
-pub use three_contact::{three_contact_closure, ThreeContact};
+pub use three_contact::{
+    three_contact_closure, three_contact_internal_forces, three_contact_refutes, ThreeContact,
+};
 pub use twist_cone::{compatible_twists, equilibrium, CompatibleTwists};
 
 use serde::Serialize;

@@ -266,6 +266,7 @@ fn affine_nearest(c: &[V3], alpha: &mut [f64; 4]) -> bool {
 }
 
 /// `cos` and `sin` of the half step `pi / m` and of the step `2 pi / m`.
+#[derive(Clone, Copy)]
 struct MidAngles {
     edges: usize,
     half: (f64, f64),
@@ -273,7 +274,7 @@ struct MidAngles {
 }
 
 impl MidAngles {
-    fn of(edges: usize) -> MidAngles {
+    fn compute(edges: usize) -> MidAngles {
         let m = edges as f64;
         let (s, c) = (std::f64::consts::PI / m).sin_cos();
         let (s2, c2) = (2.0 * std::f64::consts::PI / m).sin_cos();
@@ -282,6 +283,23 @@ impl MidAngles {
             half: (c, s),
             step: (c2, s2),
         }
+    }
+
+    /// The angles for `edges`, from a one-entry cache per thread (grasps
+    /// come by the million with the same cone resolution, and two `sin_cos`
+    /// cost more than the rest of a refutation).
+    fn of(edges: usize) -> MidAngles {
+        thread_local! {
+            static LAST: std::cell::Cell<Option<MidAngles>> = const { std::cell::Cell::new(None) };
+        }
+        LAST.with(|last| match last.get() {
+            Some(a) if a.edges == edges => a,
+            _ => {
+                let a = MidAngles::compute(edges);
+                last.set(Some(a));
+                a
+            }
+        })
     }
 }
 
@@ -328,26 +346,32 @@ impl Sides {
 const SLOTS: [((usize, usize), (usize, usize)); 3] =
     [((0, 1), (1, 2)), ((0, 2), (0, 2)), ((1, 2), (0, 1))];
 
-/// Decides force closure of three hard-finger contacts with linearised
-/// cones of `edges` edges (see the module docs). `torque_scale` is the
-/// grasp's `L`, used only to decide when the triangle is too thin to certify.
-pub fn three_contact_closure(
-    contacts: &[Contact],
-    edges: usize,
-    torque_scale: f64,
-) -> ThreeContact {
+/// What the plane of the contacts says before any certificate of closure.
+enum Stage {
+    /// Not force-closed ([`ThreeContact::PlaneMissesCone`] or
+    /// [`ThreeContact::NoInternalForce`]), or [`ThreeContact::Undecided`].
+    Answer(ThreeContact),
+    /// An internal force `t` of largest margin over the wedges.
+    Feasible {
+        t: V3,
+        sides: [Sides; 3],
+        angles: MidAngles,
+    },
+}
+
+/// The wedges and the nearest point: everything up to the internal force.
+fn internal_force(contacts: &[Contact], edges: usize) -> Stage {
     let [c0, c1, c2] = contacts else {
-        return ThreeContact::Undecided;
+        return Stage::Answer(ThreeContact::Undecided);
     };
     let cs = [c0, c1, c2];
     let finite = |v: &V3| v.iter().all(|x| x.is_finite());
     if !(3..=MAX_EDGES).contains(&edges)
-        || !torque_scale.is_finite()
         || cs
             .iter()
             .any(|c| !(c.mu > 0.0 && c.mu.is_finite() && finite(&c.point) && finite(&c.normal)))
     {
-        return ThreeContact::Undecided;
+        return Stage::Answer(ThreeContact::Undecided);
     }
     let p = [c0.point, c1.point, c2.point];
     let angles = MidAngles::of(edges);
@@ -356,8 +380,8 @@ pub fn three_contact_closure(
     for (i, s) in sides.iter().enumerate() {
         let (lo, hi) = match wedge(s.normals(&angles)) {
             Wedge::Between(lo, hi) => (lo, hi),
-            Wedge::Empty => return ThreeContact::PlaneMissesCone { contact: i },
-            Wedge::Undecided => return ThreeContact::Undecided,
+            Wedge::Empty => return Stage::Answer(ThreeContact::PlaneMissesCone { contact: i }),
+            Wedge::Undecided => return Stage::Answer(ThreeContact::Undecided),
         };
         let slots = SLOTS[i].0;
         for (slot, w) in [(2 * i, lo), (2 * i + 1, hi)] {
@@ -367,19 +391,71 @@ pub fn three_contact_closure(
             bounds[slot] = g / w.norm();
         }
     }
-    let t = match nearest_point(&bounds) {
-        Nearest::Point(x) => x,
-        Nearest::Origin => return ThreeContact::NoInternalForce,
-        Nearest::Unknown => return ThreeContact::Undecided,
+    match nearest_point(&bounds) {
+        Nearest::Point(t) => Stage::Feasible { t, sides, angles },
+        Nearest::Origin => Stage::Answer(ThreeContact::NoInternalForce),
+        Nearest::Unknown => Stage::Answer(ThreeContact::Undecided),
+    }
+}
+
+/// Only the refutations of [`three_contact_closure`]: `true` when the plane
+/// of the contacts shows the grasp is not force-closed. Cheaper (no
+/// certificate is built), for callers that decide closed grasps otherwise.
+pub fn three_contact_refutes(contacts: &[Contact], edges: usize) -> bool {
+    matches!(
+        internal_force(contacts, edges),
+        Stage::Answer(ThreeContact::PlaneMissesCone { .. } | ThreeContact::NoInternalForce)
+    )
+}
+
+/// The contact forces `f_i` of the internal force of largest margin (each
+/// strictly inside its cone up to rounding; net wrench zero), or the
+/// answer when there is none: [`ThreeContact::PlaneMissesCone`],
+/// [`ThreeContact::NoInternalForce`] or [`ThreeContact::Undecided`].
+pub fn three_contact_internal_forces(
+    contacts: &[Contact],
+    edges: usize,
+) -> Result<[V3; 3], ThreeContact> {
+    match internal_force(contacts, edges) {
+        Stage::Answer(answer) => Err(answer),
+        Stage::Feasible { t, .. } => Ok(contact_forces(contacts, &t)),
+    }
+}
+
+/// `f_i = t[s.0] (p_a - p_i) + t[s.1] (p_b - p_i)` for each contact.
+fn contact_forces(contacts: &[Contact], t: &V3) -> [V3; 3] {
+    [0, 1, 2].map(|i| {
+        let (slots, (a, b)) = SLOTS[i];
+        let p = |k: usize| contacts[k].point;
+        (p(a) - p(i)) * t[slots.0] + (p(b) - p(i)) * t[slots.1]
+    })
+}
+
+/// Decides force closure of three hard-finger contacts with linearised
+/// cones of `edges` edges (see the module docs). `torque_scale` is the
+/// grasp's `L`, used only to decide when the triangle is too thin to certify.
+pub fn three_contact_closure(
+    contacts: &[Contact],
+    edges: usize,
+    torque_scale: f64,
+) -> ThreeContact {
+    let (t, sides, angles) = match internal_force(contacts, edges) {
+        Stage::Answer(answer) => return answer,
+        Stage::Feasible { t, sides, angles } => (t, sides, angles),
     };
+    if !torque_scale.is_finite() {
+        return ThreeContact::Undecided;
+    }
+    let p = [contacts[0].point, contacts[1].point, contacts[2].point];
     // Certify with the contact forces themselves: each one's distance from
     // its cone's boundary (the smallest side value over the side normal's
     // length), over the largest force.
-    let (mut slack, mut largest) = (f64::INFINITY, 0.0f64);
+    let forces = contact_forces(contacts, &t);
+    let largest = forces.iter().map(|f| f.norm()).fold(0.0, f64::max);
+    let mut slack = f64::INFINITY;
     for (i, s) in sides.iter().enumerate() {
-        let (slots, (a, b)) = SLOTS[i];
+        let (slots, _) = SLOTS[i];
         let (x, y) = (t[slots.0], t[slots.1]);
-        largest = largest.max(((p[a] - p[i]) * x + (p[b] - p[i]) * y).norm());
         for h in s.normals(&angles) {
             slack = slack.min((h.x * x + h.y * y) / s.side_norm);
         }

@@ -2,9 +2,7 @@
 //! the origin to the boundary (the expanding polytope of GJK/EPA), and every
 //! facet, for the whole hull.
 
-use std::collections::BinaryHeap;
-
-use super::hull::{Hull, Nearest};
+use super::hull::Hull;
 use super::support::Support;
 use crate::error::QualityError;
 
@@ -15,26 +13,45 @@ pub(crate) fn distance_to_boundary<S: Support>(
     set: &S,
     mut hull: Hull,
 ) -> Result<f64, QualityError> {
-    let mut store = std::mem::take(&mut hull.work.heap);
-    store.clear();
-    let mut heap = BinaryHeap::from(store);
-    let result = nearest_first(set, &mut hull, &mut heap);
-    hull.work.heap = heap.into_vec();
+    let mut live = std::mem::take(&mut hull.work.live);
+    live.clear();
+    live.extend(0..hull.facets.len() as u32);
+    let result = nearest_first(set, &mut hull, &mut live);
+    hull.work.live = live;
     result
+}
+
+/// The live facet nearest the origin (smallest offset), dropping dead ones
+/// from `live` on the way. A scan, not a heap: the polytopes here have tens
+/// of facets and are expanded a few times, and most facets a heap would
+/// hold die before they are popped.
+fn nearest_live(hull: &Hull, live: &mut Vec<u32>) -> Option<usize> {
+    let (mut best, mut best_offset) = (None, f64::INFINITY);
+    let mut i = 0;
+    while i < live.len() {
+        let f = live[i] as usize;
+        let facet = &hull.facets[f];
+        if !facet.alive {
+            live.swap_remove(i);
+            continue;
+        }
+        // Ties go to the lower index, whatever the order of `live`.
+        if facet.offset < best_offset || (facet.offset == best_offset && Some(f) < best) {
+            best_offset = facet.offset;
+            best = Some(f);
+        }
+        i += 1;
+    }
+    best
 }
 
 fn nearest_first<S: Support>(
     set: &S,
     hull: &mut Hull,
-    heap: &mut BinaryHeap<Nearest>,
+    live: &mut Vec<u32>,
 ) -> Result<f64, QualityError> {
-    for (i, f) in hull.facets.iter().enumerate() {
-        heap.push(Nearest(f.offset, i));
-    }
-    while let Some(Nearest(offset, f)) = heap.pop() {
-        if !hull.facets[f].alive {
-            continue;
-        }
+    while let Some(f) = nearest_live(hull, live) {
+        let offset = hull.facets[f].offset;
         let (q, h) = set.support(&hull.facets[f].normal);
         if h <= offset + hull.tol {
             // Planes of later facets come from their neighbours'; confirm the
@@ -48,17 +65,11 @@ fn nearest_first<S: Support>(
                 return Ok(d);
             }
             if h > d + hull.tol {
-                for id in hull.expand(f, q)? {
-                    heap.push(Nearest(hull.facets[id].offset, id));
-                }
-            } else {
-                heap.push(Nearest(d, f));
+                live.extend(hull.expand(f, q)?.map(|id| id as u32));
             }
             continue;
         }
-        for id in hull.expand(f, q)? {
-            heap.push(Nearest(hull.facets[id].offset, id));
-        }
+        live.extend(hull.expand(f, q)?.map(|id| id as u32));
     }
     Err(QualityError::Degenerate {
         what: "the hull lost all its facets",

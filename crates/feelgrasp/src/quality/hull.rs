@@ -16,8 +16,6 @@
 //! - **every facet** (`epa::full_hull`): refine until no facet has a point
 //!   beyond it, for the volume.
 
-use std::cmp::Ordering;
-
 use super::simplex::{hyperplane_through, Simplex};
 use super::support::V6;
 use crate::error::QualityError;
@@ -57,7 +55,7 @@ pub(crate) struct Workspace {
     visible: Vec<usize>,
     links: Vec<(u64, u32, u8)>,
     table: Vec<(u64, u32, u8)>,
-    pub(crate) heap: Vec<Nearest>,
+    pub(crate) live: Vec<u32>,
 }
 
 thread_local! {
@@ -329,21 +327,5 @@ impl Hull {
     /// An interior point of every polytope this hull has been.
     pub fn interior(&self) -> &V6 {
         &self.interior
-    }
-}
-
-/// A facet keyed by its plane's offset, for a min-heap of facets.
-#[derive(PartialEq)]
-pub(crate) struct Nearest(pub f64, pub usize);
-impl Eq for Nearest {}
-impl PartialOrd for Nearest {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Nearest {
-    // Reversed: the binary heap pops the smallest offset first.
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
     }
 }

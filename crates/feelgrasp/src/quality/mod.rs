@@ -24,7 +24,7 @@ pub mod support;
 
 use nalgebra::Matrix6;
 
-use crate::closure::{three_contact_closure, ThreeContact};
+use crate::closure::{three_contact_closure, three_contact_refutes, ThreeContact};
 use crate::contact::ContactModel;
 use crate::error::QualityError;
 use crate::grasp::Grasp;
@@ -113,12 +113,20 @@ pub fn force_closure(grasp: &Grasp) -> Result<bool, QualityError> {
     }
 }
 
-/// The Ferrari–Canny epsilon, L1 form.
-pub fn epsilon_l1(grasp: &Grasp) -> Result<f64, QualityError> {
-    if three_contact_verdict(grasp) == Some(false) {
+/// Epsilon L1 of a grasp from its primitive wrenches `points`: zero at once
+/// when the plane of three hard fingers refutes closure
+/// ([`three_contact_refutes`]), else the exact method on the wrenches.
+fn grasp_epsilon_l1(grasp: &Grasp, points: &[V6]) -> Result<f64, QualityError> {
+    let three_hard = grasp.model == ContactModel::Hard && grasp.contacts.len() == 3;
+    if three_hard && three_contact_refutes(&grasp.contacts, grasp.edges) {
         return Ok(0.0);
     }
-    epsilon_l1_of(&grasp.all_primitive_wrenches())
+    epsilon_l1_of(points)
+}
+
+/// The Ferrari–Canny epsilon, L1 form.
+pub fn epsilon_l1(grasp: &Grasp) -> Result<f64, QualityError> {
+    grasp_epsilon_l1(grasp, &grasp.all_primitive_wrenches())
 }
 
 /// A grasp with its primitive wrenches, built once for several measures.
@@ -152,10 +160,7 @@ impl<'g> GraspWrenches<'g> {
     /// [`epsilon_l1`] of the grasp: zero at once when the contact-plane
     /// test refutes closure, else the exact method on the wrenches.
     pub fn epsilon_l1(&self) -> Result<f64, QualityError> {
-        if three_contact_verdict(self.grasp) == Some(false) {
-            return Ok(0.0);
-        }
-        epsilon_l1_of(&self.points)
+        grasp_epsilon_l1(self.grasp, &self.points)
     }
 
     /// [`volume_l1`] of the grasp.

@@ -5,19 +5,22 @@ use super::support::{Support, V6};
 /// The hyperplane `n . x = d` (unit `n`, either orientation) through six
 /// points; `None` if they are (nearly) affinely dependent.
 pub(crate) fn hyperplane_through(p: [&V6; 6], scale: f64) -> Option<(V6, f64)> {
-    // Rows p_i - p_0; full-pivot Gaussian elimination leaves one free column.
+    // Rows p_i - p_0; full-pivot Gaussian elimination leaves one free
+    // column. Columns are swapped in place (`perm` records where each
+    // coordinate went), so every index below is direct.
     let mut a = [[0.0f64; 6]; 5];
     for i in 0..5 {
-        let d = p[i + 1] - p[0];
-        a[i].copy_from_slice(d.as_slice());
+        for c in 0..6 {
+            a[i][c] = p[i + 1][c] - p[0][c];
+        }
     }
-    let mut cols = [0usize, 1, 2, 3, 4, 5];
+    let mut perm = [0usize, 1, 2, 3, 4, 5];
     let eps = 1e-13 * scale;
     for r in 0..5 {
         let (mut bi, mut bj, mut best) = (r, r, 0.0f64);
-        for (i, row) in a.iter().enumerate().skip(r) {
-            for (j, &c) in cols.iter().enumerate().skip(r) {
-                let v = row[c].abs();
+        for i in r..5 {
+            for j in r..6 {
+                let v = a[i][j].abs();
                 if v > best {
                     best = v;
                     bi = i;
@@ -29,28 +32,35 @@ pub(crate) fn hyperplane_through(p: [&V6; 6], scale: f64) -> Option<(V6, f64)> {
             return None;
         }
         a.swap(r, bi);
-        cols.swap(r, bj);
-        let pc = cols[r];
-        let pivot = a[r][pc];
+        if bj != r {
+            for row in a.iter_mut() {
+                row.swap(r, bj);
+            }
+            perm.swap(r, bj);
+        }
+        let pivot = a[r][r];
         for i in r + 1..5 {
-            let f = a[i][pc] / pivot;
+            let f = a[i][r] / pivot;
             if f != 0.0 {
-                for &c in &cols[r..] {
+                for c in r..6 {
                     a[i][c] -= f * a[r][c];
                 }
             }
         }
     }
-    // Back substitution with the free column set to 1.
-    let mut n = V6::zeros();
-    let free = cols[5];
-    n[free] = 1.0;
+    // Back substitution with the free (last) column set to 1.
+    let mut x = [0.0f64; 6];
+    x[5] = 1.0;
     for r in (0..5).rev() {
         let mut s = 0.0;
-        for &c in &cols[r + 1..] {
-            s += a[r][c] * n[c];
+        for c in r + 1..6 {
+            s += a[r][c] * x[c];
         }
-        n[cols[r]] = -s / a[r][cols[r]];
+        x[r] = -s / a[r][r];
+    }
+    let mut n = V6::zeros();
+    for c in 0..6 {
+        n[perm[c]] = x[c];
     }
     let len = n.norm();
     if !len.is_finite() || len <= 0.0 {
