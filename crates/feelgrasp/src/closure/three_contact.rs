@@ -347,6 +347,7 @@ const SLOTS: [((usize, usize), (usize, usize)); 3] =
     [((0, 1), (1, 2)), ((0, 2), (0, 2)), ((1, 2), (0, 1))];
 
 /// What the plane of the contacts says before any certificate of closure.
+#[allow(clippy::large_enum_variant)] // lives on the stack for one call
 enum Stage {
     /// Not force-closed ([`ThreeContact::PlaneMissesCone`] or
     /// [`ThreeContact::NoInternalForce`]), or [`ThreeContact::Undecided`].

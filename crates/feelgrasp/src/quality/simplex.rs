@@ -4,6 +4,7 @@ use super::support::{Support, V6};
 
 /// The hyperplane `n . x = d` (unit `n`, either orientation) through six
 /// points; `None` if they are (nearly) affinely dependent.
+#[allow(clippy::needless_range_loop)] // the textbook index form
 pub(crate) fn hyperplane_through(p: [&V6; 6], scale: f64) -> Option<(V6, f64)> {
     // Rows p_i - p_0; full-pivot Gaussian elimination leaves one free
     // column. Columns are swapped in place (`perm` records where each
