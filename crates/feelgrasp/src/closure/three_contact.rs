@@ -352,16 +352,19 @@ enum Stage {
     /// Not force-closed ([`ThreeContact::PlaneMissesCone`] or
     /// [`ThreeContact::NoInternalForce`]), or [`ThreeContact::Undecided`].
     Answer(ThreeContact),
-    /// An internal force `t` of largest margin over the wedges.
+    /// A strictly feasible internal force `t` (of largest margin over the
+    /// wedges' unit normals `bounds` when asked for the best).
     Feasible {
         t: V3,
+        bounds: [V3; 6],
         sides: [Sides; 3],
         angles: MidAngles,
     },
 }
 
-/// The wedges and the nearest point: everything up to the internal force.
-fn internal_force(contacts: &[Contact], edges: usize) -> Stage {
+/// The wedges and an internal force: the one of largest margin if `best`,
+/// else the first found.
+fn internal_force(contacts: &[Contact], edges: usize, best: bool) -> Stage {
     let [c0, c1, c2] = contacts else {
         return Stage::Answer(ThreeContact::Undecided);
     };
@@ -392,8 +395,24 @@ fn internal_force(contacts: &[Contact], edges: usize) -> Stage {
             bounds[slot] = g / w.norm();
         }
     }
+    // Often the mean of the six normals already has every one on its
+    // positive side: a strictly feasible t without the nearest point.
+    let mean: V3 = bounds.iter().sum();
+    if !best && bounds.iter().all(|g| g.dot(&mean) > 0.0) {
+        return Stage::Feasible {
+            t: mean,
+            bounds,
+            sides,
+            angles,
+        };
+    }
     match nearest_point(&bounds) {
-        Nearest::Point(t) => Stage::Feasible { t, sides, angles },
+        Nearest::Point(t) => Stage::Feasible {
+            t,
+            bounds,
+            sides,
+            angles,
+        },
         Nearest::Origin => Stage::Answer(ThreeContact::NoInternalForce),
         Nearest::Unknown => Stage::Answer(ThreeContact::Undecided),
     }
@@ -404,7 +423,7 @@ fn internal_force(contacts: &[Contact], edges: usize) -> Stage {
 /// certificate is built), for callers that decide closed grasps otherwise.
 pub fn three_contact_refutes(contacts: &[Contact], edges: usize) -> bool {
     matches!(
-        internal_force(contacts, edges),
+        internal_force(contacts, edges, false),
         Stage::Answer(ThreeContact::PlaneMissesCone { .. } | ThreeContact::NoInternalForce)
     )
 }
@@ -417,7 +436,7 @@ pub fn three_contact_internal_forces(
     contacts: &[Contact],
     edges: usize,
 ) -> Result<[V3; 3], ThreeContact> {
-    match internal_force(contacts, edges) {
+    match internal_force(contacts, edges, true) {
         Stage::Answer(answer) => Err(answer),
         Stage::Feasible { t, .. } => Ok(contact_forces(contacts, &t)),
     }
@@ -440,40 +459,69 @@ pub fn three_contact_closure(
     edges: usize,
     torque_scale: f64,
 ) -> ThreeContact {
-    let (t, sides, angles) = match internal_force(contacts, edges) {
+    let (t, bounds, sides, angles) = match internal_force(contacts, edges, false) {
         Stage::Answer(answer) => return answer,
-        Stage::Feasible { t, sides, angles } => (t, sides, angles),
+        Stage::Feasible {
+            t,
+            bounds,
+            sides,
+            angles,
+        } => (t, bounds, sides, angles),
     };
     if !torque_scale.is_finite() {
         return ThreeContact::Undecided;
     }
-    let p = [contacts[0].point, contacts[1].point, contacts[2].point];
-    // Certify with the contact forces themselves: each one's distance from
-    // its cone's boundary (the smallest side value over the side normal's
-    // length), over the largest force.
-    let forces = contact_forces(contacts, &t);
-    let largest = forces.iter().map(|f| f.norm()).fold(0.0, f64::max);
-    let mut slack = f64::INFINITY;
-    for (i, s) in sides.iter().enumerate() {
-        let (slots, _) = SLOTS[i];
-        let (x, y) = (t[slots.0], t[slots.1]);
-        for h in s.normals(&angles) {
-            slack = slack.min((h.x * x + h.y * y) / s.side_norm);
-        }
-    }
-    let margin = slack / largest;
-    // The triangle's height over its longest side, and over L.
-    let sides_len = [
-        (p[1] - p[0]).norm(),
-        (p[2] - p[0]).norm(),
-        (p[2] - p[1]).norm(),
-    ];
-    let longest = sides_len.iter().copied().fold(0.0, f64::max);
-    let height = (p[1] - p[0]).cross(&(p[2] - p[0])).norm() / longest;
-    let well_shaped = height >= MIN_TRIANGLE_HEIGHT * longest.max(torque_scale);
-    if margin.is_finite() && margin >= CLOSED_MARGIN && well_shaped {
+    let margin = match certificate(contacts, &t, &sides, &angles, torque_scale) {
+        Some(margin) if margin >= CLOSED_MARGIN => margin,
+        // The first internal force found may be a poor one: try the best.
+        _ => match nearest_point(&bounds) {
+            Nearest::Point(t) => {
+                certificate(contacts, &t, &sides, &angles, torque_scale).unwrap_or(f64::NAN)
+            }
+            Nearest::Origin => return ThreeContact::NoInternalForce,
+            Nearest::Unknown => return ThreeContact::Undecided,
+        },
+    };
+    if margin >= CLOSED_MARGIN {
         ThreeContact::Closed { margin }
     } else {
         ThreeContact::Undecided
     }
+}
+
+/// The margin of internal force `t`, or `None` for a triangle too thin to
+/// certify: each contact force's distance from its cone's boundary (the
+/// smallest side value over the side normal's length), over the largest
+/// contact force.
+fn certificate(
+    contacts: &[Contact],
+    t: &V3,
+    sides: &[Sides; 3],
+    angles: &MidAngles,
+    torque_scale: f64,
+) -> Option<f64> {
+    let p = [contacts[0].point, contacts[1].point, contacts[2].point];
+    // The triangle's height over its longest side, and over L.
+    let longest = [p[1] - p[0], p[2] - p[0], p[2] - p[1]]
+        .iter()
+        .map(|e| e.norm())
+        .fold(0.0, f64::max);
+    let height = (p[1] - p[0]).cross(&(p[2] - p[0])).norm() / longest;
+    if !(height >= MIN_TRIANGLE_HEIGHT * longest.max(torque_scale)) {
+        return None;
+    }
+    let largest = contact_forces(contacts, t)
+        .iter()
+        .map(|f| f.norm())
+        .fold(0.0, f64::max);
+    let mut slack = f64::INFINITY;
+    for (i, s) in sides.iter().enumerate() {
+        let (slots, _) = SLOTS[i];
+        let (x, y) = (t[slots.0], t[slots.1]);
+        for h in s.normals(angles) {
+            slack = slack.min((h.x * x + h.y * y) / s.side_norm);
+        }
+    }
+    let margin = slack / largest;
+    margin.is_finite().then_some(margin)
 }

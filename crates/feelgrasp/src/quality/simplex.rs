@@ -150,14 +150,13 @@ fn invert<const N: usize>(mut a: [[f64; N]; N]) -> Option<[[f64; N]; N]> {
             a[c][k] *= f;
             inv[c][k] *= f;
         }
+        let (pa, pi) = (a[c], inv[c]);
         for r in 0..N {
             if r != c {
                 let m = a[r][c];
-                if m != 0.0 {
-                    for k in 0..N {
-                        a[r][k] -= m * a[c][k];
-                        inv[r][k] -= m * inv[c][k];
-                    }
+                for k in 0..N {
+                    a[r][k] -= m * pa[k];
+                    inv[r][k] -= m * pi[k];
                 }
             }
         }
