@@ -507,7 +507,9 @@ fn certificate(
         .map(|e| e.norm())
         .fold(0.0, f64::max);
     let height = (p[1] - p[0]).cross(&(p[2] - p[0])).norm() / longest;
-    if !(height >= MIN_TRIANGLE_HEIGHT * longest.max(torque_scale)) {
+    // (A NaN height, from coincident points, is not well shaped either.)
+    let well_shaped = height >= MIN_TRIANGLE_HEIGHT * longest.max(torque_scale);
+    if !well_shaped {
         return None;
     }
     let largest = contact_forces(contacts, t)
