@@ -22,7 +22,8 @@ use crate::error::QualityError;
 
 /// Relative tolerance (times the set's radius) for "beyond a facet".
 pub(crate) const BEYOND_TOL: f64 = 1e-11;
-/// Most points the hull will hold.
+/// Most points the hull will hold (below 2^16: ridge keys pack four
+/// vertex indices into 64 bits).
 const MAX_VERTICES: usize = 20_000;
 
 #[derive(Clone, Debug)]
@@ -258,21 +259,25 @@ impl Hull {
                     nb,
                     alive: true,
                 });
-                // Ridges through p: the ridge minus one vertex, plus p.
-                for s in 0..5 {
-                    let mut key = 0u64;
-                    for (t, &x) in v[..5].iter().enumerate() {
-                        if t != s {
-                            key = (key << 16) | x as u64;
-                        }
-                    }
+                // Ridges through p: the ridge minus one vertex s, plus p,
+                // keyed by the other four ridge vertices in order, 16 bits
+                // each (vertex indices stay below MAX_VERTICES).
+                let w = v.map(u64::from);
+                let keys = [
+                    w[1] << 48 | w[2] << 32 | w[3] << 16 | w[4],
+                    w[0] << 48 | w[2] << 32 | w[3] << 16 | w[4],
+                    w[0] << 48 | w[1] << 32 | w[3] << 16 | w[4],
+                    w[0] << 48 | w[1] << 32 | w[2] << 16 | w[4],
+                    w[0] << 48 | w[1] << 32 | w[2] << 16 | w[3],
+                ];
+                for (s, key) in keys.into_iter().enumerate() {
                     links.push((key, id as u32, s as u8));
                 }
             }
         }
         // New facets meet each other across ridges through p: pair them up
         // through a small open-addressing table keyed by the shared vertices.
-        let size = (2 * links.len()).next_power_of_two().max(16);
+        let size = links.len().next_power_of_two().max(16);
         let mut table = std::mem::take(&mut self.work.table);
         table.clear();
         table.resize(size, (u64::MAX, 0, 0));
