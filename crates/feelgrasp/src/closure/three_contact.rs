@@ -87,11 +87,6 @@ fn cross2(a: &V2, b: &V2) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
-/// `|a x b| <= ORIENT_TOL |a| |b|`, without square roots.
-fn nearly_parallel(cross: f64, a: &V2, b: &V2) -> bool {
-    cross * cross <= ORIENT_TOL * ORIENT_TOL * a.norm_squared() * b.norm_squared()
-}
-
 /// The wedge `{x : h_k . x > 0 for all k}` of `R^2`.
 enum Wedge {
     /// Bounded by the two constraints whose normals are given.
@@ -110,18 +105,23 @@ fn wedge(mut h: impl Iterator<Item = V2>) -> Wedge {
         return Wedge::Undecided;
     };
     let (mut lo, mut hi) = (first, first);
+    // Squared lengths, kept with the ends for the parallel tests.
+    let (mut ll, mut hh) = (first.norm_squared(), first.norm_squared());
+    let tol2 = ORIENT_TOL * ORIENT_TOL;
     for g in h {
+        let gg = g.norm_squared();
         let a = cross2(&lo, &g); // > 0: g counter-clockwise of lo
         let b = cross2(&g, &hi); // > 0: g clockwise of hi
                                  // A normal along an end of the arc repeats that constraint; one
                                  // opposite an end would close the arc to pi: too close to call.
-        if nearly_parallel(a, &lo, &g) {
+                                 // (|a| <= tol |lo| |g|, without square roots.)
+        if a * a <= tol2 * ll * gg {
             if lo.dot(&g) > 0.0 {
                 continue;
             }
             return Wedge::Undecided;
         }
-        if nearly_parallel(b, &g, &hi) {
+        if b * b <= tol2 * hh * gg {
             if hi.dot(&g) > 0.0 {
                 continue;
             }
@@ -131,9 +131,9 @@ fn wedge(mut h: impl Iterator<Item = V2>) -> Wedge {
             continue; // inside the arc
         }
         if a < 0.0 && b > 0.0 {
-            lo = g; // extends the arc clockwise, still under pi
+            (lo, ll) = (g, gg); // extends the arc clockwise, still under pi
         } else if a > 0.0 && b < 0.0 {
-            hi = g; // extends it counter-clockwise
+            (hi, hh) = (g, gg); // extends it counter-clockwise
         } else {
             return Wedge::Empty; // the arc would reach pi
         }
@@ -152,14 +152,12 @@ enum Nearest {
 }
 
 /// Wolfe's method (Wolfe 1976) in `R^3`: a corral of up to four points.
-fn nearest_point(points: &[V3]) -> Nearest {
-    let start = (0..points.len())
-        .min_by(|&i, &j| {
-            points[i]
-                .norm_squared()
-                .total_cmp(&points[j].norm_squared())
-        })
-        .unwrap_or(0);
+///
+/// The points are unit vectors, so the search starts from the first. With
+/// `first`, it stops at the first iterate that has every point on its
+/// positive side (a separating direction, not the nearest point).
+fn nearest_point(points: &[V3], first: bool) -> Nearest {
+    let start = 0;
     let (mut corral, mut index, mut weight) = ([V3::zeros(); 4], [usize::MAX; 4], [0.0f64; 4]);
     corral[0] = points[start];
     index[0] = start;
@@ -178,7 +176,7 @@ fn nearest_point(points: &[V3]) -> Nearest {
         }
         // x is nearest when no point lies below its plane (unit points: an
         // absolute tolerance), or when the lowest is already in the corral.
-        if low >= xx - 1e-13 || index[..k].contains(&j) {
+        if low >= xx - 1e-13 || index[..k].contains(&j) || (first && low > 0.0) {
             return Nearest::Point(x);
         }
         if k == 4 {
@@ -353,10 +351,9 @@ enum Stage {
     /// [`ThreeContact::NoInternalForce`]), or [`ThreeContact::Undecided`].
     Answer(ThreeContact),
     /// A strictly feasible internal force `t` (of largest margin over the
-    /// wedges' unit normals `bounds` when asked for the best).
+    /// wedges' unit normals when asked for the best).
     Feasible {
         t: V3,
-        bounds: [V3; 6],
         sides: [Sides; 3],
         angles: MidAngles,
     },
@@ -401,18 +398,12 @@ fn internal_force(contacts: &[Contact], edges: usize, best: bool) -> Stage {
     if !best && bounds.iter().all(|g| g.dot(&mean) > 0.0) {
         return Stage::Feasible {
             t: mean,
-            bounds,
             sides,
             angles,
         };
     }
-    match nearest_point(&bounds) {
-        Nearest::Point(t) => Stage::Feasible {
-            t,
-            bounds,
-            sides,
-            angles,
-        },
+    match nearest_point(&bounds, !best) {
+        Nearest::Point(t) => Stage::Feasible { t, sides, angles },
         Nearest::Origin => Stage::Answer(ThreeContact::NoInternalForce),
         Nearest::Unknown => Stage::Answer(ThreeContact::Undecided),
     }
@@ -459,33 +450,18 @@ pub fn three_contact_closure(
     edges: usize,
     torque_scale: f64,
 ) -> ThreeContact {
-    let (t, bounds, sides, angles) = match internal_force(contacts, edges, false) {
+    let (t, sides, angles) = match internal_force(contacts, edges, true) {
         Stage::Answer(answer) => return answer,
         Stage::Feasible {
-            t,
-            bounds,
-            sides,
-            angles,
-        } => (t, bounds, sides, angles),
+            t, sides, angles, ..
+        } => (t, sides, angles),
     };
     if !torque_scale.is_finite() {
         return ThreeContact::Undecided;
     }
-    let margin = match certificate(contacts, &t, &sides, &angles, torque_scale) {
-        Some(margin) if margin >= CLOSED_MARGIN => margin,
-        // The first internal force found may be a poor one: try the best.
-        _ => match nearest_point(&bounds) {
-            Nearest::Point(t) => {
-                certificate(contacts, &t, &sides, &angles, torque_scale).unwrap_or(f64::NAN)
-            }
-            Nearest::Origin => return ThreeContact::NoInternalForce,
-            Nearest::Unknown => return ThreeContact::Undecided,
-        },
-    };
-    if margin >= CLOSED_MARGIN {
-        ThreeContact::Closed { margin }
-    } else {
-        ThreeContact::Undecided
+    match certificate(contacts, &t, &sides, &angles, torque_scale) {
+        Some(margin) if margin >= CLOSED_MARGIN => ThreeContact::Closed { margin },
+        _ => ThreeContact::Undecided,
     }
 }
 
