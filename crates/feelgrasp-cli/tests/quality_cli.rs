@@ -237,3 +237,40 @@ fn a_given_twist_is_classified_per_contact() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--twist"));
 }
+
+#[test]
+fn three_hard_fingers_get_the_contact_plane_explanation() {
+    // The sphere's equator at 0/120/240 deg, contact 1's normal rising out
+    // of the contact plane (z = 0) at atan(0.8), beyond the friction angle
+    // atan(0.5): that cone misses the plane.
+    let tilted = r#"{"contacts":[
+        {"point":[1,0,0],"normal":[-1,0,0]},
+        {"point":[-0.5,0.8660254037844386,0],"normal":[0.5,-0.8660254037844386,0.8]},
+        {"point":[-0.5,-0.8660254037844386,0],"normal":[0.5,0.8660254037844386,0]}]}"#;
+    let o = run(&["quality", "-", "--json"], Some(tilted));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["contact_plane"]["verdict"], "plane_misses_cone");
+    assert_eq!(v["contact_plane"]["contact"], 1);
+    assert_eq!(v["force_closure"], false);
+    assert_eq!(v["epsilon_l1"], 0.0);
+    let table = run(&["quality", "-"], Some(tilted));
+    assert!(
+        String::from_utf8_lossy(&table.stdout).contains("misses the friction cone of contact 1")
+    );
+    // The reference 0/60/120 case: every cone meets the plane, no squeeze
+    // fits all three.
+    let o = run(&["quality", "--example", "sphere-0-60-120", "--json"], None);
+    assert_eq!(json(&o)["contact_plane"]["verdict"], "no_internal_force");
+    // Closed grasps carry the margin; other grasps have no such key.
+    let o = run(&["quality", "--example", "sphere-120", "--json"], None);
+    assert!(json(&o)["contact_plane"]["margin"].as_f64().unwrap() > 0.1);
+    let o = run(&["quality", "--example", "cube-seven", "--json"], None);
+    assert!(json(&o).get("contact_plane").is_none());
+    // Only when asked for, in the throughput mode.
+    let o = run(
+        &["quality", "--jsonl", "-", "--metrics", "force_closure"],
+        Some(&tilted.replace('\n', "")),
+    );
+    assert!(json(&o).get("contact_plane").is_none());
+}

@@ -30,6 +30,9 @@ pub struct AnalysisOptions {
     pub force_closure: bool,
     /// Force closure with the exact cones (SOCP).
     pub exact_cone: bool,
+    /// The contact-plane test of three hard fingers: closed with a margin,
+    /// or which contact's cone the plane misses, or no internal force.
+    pub contact_plane: bool,
     /// Epsilon L1.
     pub epsilon_l1: bool,
     /// Epsilon Linf.
@@ -49,6 +52,7 @@ impl Default for AnalysisOptions {
             form_closure: true,
             force_closure: true,
             exact_cone: true,
+            contact_plane: true,
             epsilon_l1: true,
             epsilon_linf: true,
             volume_l1: true,
@@ -67,6 +71,7 @@ impl AnalysisOptions {
             form_closure: false,
             force_closure: false,
             exact_cone: false,
+            contact_plane: false,
             epsilon_l1: false,
             epsilon_linf: false,
             volume_l1: false,
@@ -130,6 +135,10 @@ pub struct GraspAnalysis {
     /// Force closure with the exact second-order cones.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub force_closure_exact: Option<Verdict>,
+    /// Three hard fingers: what the plane of the contacts says
+    /// (`closure::three_contact_closure`); absent for other grasps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_plane: Option<crate::closure::ThreeContact>,
     /// Ferrari–Canny epsilon, L1 (`null` if it could not be computed).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub epsilon_l1: Option<Option<f64>>,
@@ -231,6 +240,13 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
     }
     if options.exact_cone {
         out.force_closure_exact = Some(force_closure_socp(grasp).verdict);
+    }
+    if options.contact_plane && grasp.model == ContactModel::Hard && grasp.contacts.len() == 3 {
+        out.contact_plane = Some(crate::closure::three_contact_closure(
+            &grasp.contacts,
+            grasp.edges,
+            grasp.torque_scale,
+        ));
     }
     if options.epsilon_linf {
         out.epsilon_linf = Some(

@@ -77,6 +77,10 @@ fn check(g: &Grasp, tally: &mut Tally) {
                 e > 0.0,
                 "closed with margin {margin} but epsilon {e}: {g:?}"
             );
+            // The margin bounds epsilon from below with room to spare: with
+            // the certified margin of 1e-4, epsilon stays above 1e-8, far
+            // from the zero threshold of 1e-10.
+            assert!(e / margin > 1e-4, "epsilon {e} for margin {margin}: {g:?}");
             tally.closed += 1;
         }
         (ThreeContact::PlaneMissesCone { .. } | ThreeContact::NoInternalForce, Ok(e)) => {

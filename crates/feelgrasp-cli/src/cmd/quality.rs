@@ -28,8 +28,8 @@ pub struct QualityArgs {
     #[arg(long, conflicts_with = "example")]
     pub jsonl: bool,
     /// Compute only these parts (comma-separated): screw, rank,
-    /// form_closure, force_closure, force_closure_exact, epsilon_l1,
-    /// epsilon_linf, volume_l1, sigma. Default: all.
+    /// form_closure, force_closure, force_closure_exact, contact_plane,
+    /// epsilon_l1, epsilon_linf, volume_l1, sigma. Default: all.
     #[arg(long, value_delimiter = ',', value_name = "LIST")]
     pub metrics: Option<Vec<String>>,
     /// Classify this twist `wx,wy,wz,vx,vy,vz` (about the object-frame
@@ -66,13 +66,14 @@ fn options(metrics: &Option<Vec<String>>) -> anyhow::Result<AnalysisOptions> {
             "form_closure" => o.form_closure = true,
             "force_closure" => o.force_closure = true,
             "force_closure_exact" => o.exact_cone = true,
+            "contact_plane" => o.contact_plane = true,
             "epsilon_l1" => o.epsilon_l1 = true,
             "epsilon_linf" => o.epsilon_linf = true,
             "volume_l1" => o.volume_l1 = true,
             "sigma" => o.sigma = true,
             other => {
                 return Err(bad_input(format!(
-                    "--metrics: unknown part {other:?} (screw, rank, form_closure, force_closure, force_closure_exact, epsilon_l1, epsilon_linf, volume_l1, sigma)"
+                    "--metrics: unknown part {other:?} (screw, rank, form_closure, force_closure, force_closure_exact, contact_plane, epsilon_l1, epsilon_linf, volume_l1, sigma)"
                 )))
             }
         }

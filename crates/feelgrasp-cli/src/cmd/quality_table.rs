@@ -88,6 +88,9 @@ pub fn print_table(out: &mut impl Write, r: &GraspAnalysis, title: &str) -> std:
         "  force closure (exact)   {}",
         verdict(r.force_closure_exact)
     )?;
+    if let Some(plane) = &r.contact_plane {
+        writeln!(out, "  contact plane           {}", contact_plane(plane))?;
+    }
     writeln!(out, "quality")?;
     writeln!(out, "  epsilon L1              {}", number(r.epsilon_l1))?;
     writeln!(out, "  epsilon Linf            {}", number(r.epsilon_linf))?;
@@ -99,4 +102,17 @@ pub fn print_table(out: &mut impl Write, r: &GraspAnalysis, title: &str) -> std:
         writeln!(out, "  note: {e}")?;
     }
     Ok(())
+}
+
+/// The contact-plane test in words.
+fn contact_plane(t: &feelgrasp::closure::ThreeContact) -> String {
+    use feelgrasp::closure::ThreeContact;
+    match t {
+        ThreeContact::Closed { margin } => format!("closed (margin {margin:.4})"),
+        ThreeContact::PlaneMissesCone { contact } => {
+            format!("misses the friction cone of contact {contact}: not closed")
+        }
+        ThreeContact::NoInternalForce => "no squeeze fits all three cones: not closed".to_string(),
+        ThreeContact::Undecided => "too near the boundary to call (6-D test decides)".to_string(),
+    }
 }

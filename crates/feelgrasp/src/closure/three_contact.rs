@@ -39,6 +39,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use nalgebra::{Vector2, Vector3};
+use serde::Serialize;
 
 use super::friction::tangent_basis;
 use crate::contact::Contact;
@@ -58,8 +59,11 @@ const ORIENT_TOL: f64 = 1e-12;
 /// Largest number of cone edges the test handles (more: undecided).
 const MAX_EDGES: usize = 4096;
 
-/// The answer of [`three_contact_closure`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The answer of [`three_contact_closure`]. In JSON:
+/// `{"verdict":"closed","margin":m}`, `{"verdict":"plane_misses_cone","contact":i}`,
+/// `{"verdict":"no_internal_force"}` or `{"verdict":"undecided"}`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "verdict", rename_all = "snake_case")]
 pub enum ThreeContact {
     /// Force-closed: an internal force holds every contact force inside its
     /// cone with this margin (distance to the cone's boundary over the
