@@ -281,6 +281,9 @@ def main():
             ("epsilon_l1_mixed", "feelgrasp library epsilon L1 (mixed, criterion)", base, base_w),
             ("epsilon_l1_force_closed", "feelgrasp library epsilon L1 (force-closed, criterion)", base_fc, base_fc_w),
             ("verdict_mixed", "feelgrasp library verdict (mixed, criterion)", base, base_w),
+            ("epsilon_l1_6d_mixed", "feelgrasp library epsilon L1, 6-D method only (mixed, criterion)", base, base_w),
+            ("epsilon_l1_6d_force_closed", "feelgrasp library epsilon L1, 6-D method only (force-closed, criterion)", base_fc, base_fc_w),
+            ("verdict_6d_mixed", "feelgrasp library verdict, 6-D method only (mixed, criterion)", base, base_w),
         ]
         for name, label, b, bw in lib:
             rate = criterion_rate(name)

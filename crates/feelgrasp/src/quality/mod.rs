@@ -64,6 +64,9 @@ fn signed_distance<S: Support>(set: &S, seed: Option<&Simplex>) -> Result<f64, Q
 }
 
 /// Epsilon L1 of a set of wrenches (see the module docs).
+// Not inlined: inlined into the grasp-level callers it measured about a
+// fifth slower on force-closed grasps (criterion, this machine).
+#[inline(never)]
 pub fn epsilon_l1_of(points: &[V6]) -> Result<f64, QualityError> {
     if points.iter().any(|p| !p.iter().all(|x| x.is_finite())) {
         return Err(QualityError::Degenerate {
