@@ -14,6 +14,9 @@
 use std::hint::black_box;
 use std::time::Duration;
 
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use feelgrasp::grasp::{ContactSpec, GraspSpec};
 use feelgrasp::quality::{
@@ -108,7 +111,7 @@ fn cases(grasps: &[Grasp]) -> Vec<Case<'_>> {
         .collect()
 }
 
-fn quality(c: &mut Criterion) {
+fn quality(c: &mut Criterion<cpu_time::CpuTime>) {
     let grasps = grasps();
     let all = cases(&grasps);
     let closed: Vec<&Case> = all.iter().filter(|k| k.closed).collect();
@@ -173,5 +176,10 @@ fn quality(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, quality);
+criterion_group! {
+    name = benches;
+    // CPU time of the benchmark thread, not wall time (see common/cpu_time.rs).
+    config = Criterion::default().with_measurement(cpu_time::CpuTime);
+    targets = quality
+}
 criterion_main!(benches);
