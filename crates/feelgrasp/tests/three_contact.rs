@@ -318,3 +318,22 @@ fn leaves_what_it_does_not_handle_to_the_general_test() {
     ));
     assert!(!force_closure(&line).unwrap());
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+    /// Arbitrary contacts, friction and cone resolution: every decided
+    /// answer matches the exact hull (and none panics).
+    #[test]
+    fn arbitrary_grasps_agree_with_the_exact_hull(
+        points in proptest::array::uniform3(proptest::array::uniform3(-1.0f64..1.0)),
+        normals in proptest::array::uniform3(proptest::array::uniform3(-1.0f64..1.0)),
+        mu in 0.01f64..3.0,
+        edges in 3usize..17,
+    ) {
+        let p = points.map(|q| V::new(q[0], q[1], q[2]));
+        let n = normals.map(|q| V::new(q[0], q[1], q[2]));
+        proptest::prop_assume!(n.iter().all(|v| v.norm() > 1e-3));
+        let mut tally = Tally::default();
+        check(&grasp(p, n, mu, edges, 1.0, V::zeros()), &mut tally);
+    }
+}
