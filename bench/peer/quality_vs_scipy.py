@@ -301,7 +301,7 @@ def main():
         print("the CLI times are the whole process (start-up, JSON in and out), CPU = the child's user + system")
         print("time. Ratios use CPU time (fair on a shared machine) and, last column, wall time. Criterion rows,")
         print("when present, are read from target/criterion (the library bench's own seeded set of the same")
-        print("family; criterion measures wall time, so on a loaded machine those rows understate feelgrasp).")
+        print("family, timed by the benchmark thread's CPU time, like the other rows).")
     return 1 if len(bad) > len(explained) else 0
 
 
