@@ -86,7 +86,6 @@ fn random_grasp(rng: &mut ChaCha8Rng) -> Grasp {
 
 /// A grasp and its primitive wrenches, built once.
 struct Case<'g> {
-    grasp: &'g Grasp,
     prepared: GraspWrenches<'g>,
     closed: bool,
 }
@@ -102,11 +101,7 @@ fn cases(grasps: &[Grasp]) -> Vec<Case<'_>> {
         .map(|grasp| {
             let prepared = GraspWrenches::new(grasp);
             let closed = origin_strictly_inside(prepared.points()).expect("a verdict");
-            Case {
-                grasp,
-                prepared,
-                closed,
-            }
+            Case { prepared, closed }
         })
         .collect()
 }
@@ -150,7 +145,7 @@ fn quality(c: &mut Criterion<cpu_time::CpuTime>) {
     run("epsilon_l1/mixed", &mixed, &eps);
     run("epsilon_l1/force_closed", &closed, &eps);
     run("verdict/mixed", &mixed, &|k| {
-        f64::from(u8::from(force_closure(k.grasp).unwrap_or(false)))
+        f64::from(u8::from(force_closure(k.prepared.grasp()).unwrap_or(false)))
     });
     // The general 6-D method alone, on the same wrenches.
     let eps6 = |k: &Case| epsilon_l1_of(k.prepared.points()).unwrap_or(-1.0);
@@ -162,16 +157,16 @@ fn quality(c: &mut Criterion<cpu_time::CpuTime>) {
         ))
     });
     run("epsilon_linf/mixed", &mixed, &|k| {
-        feelgrasp::quality::epsilon_linf(k.grasp).unwrap_or(-1.0)
+        feelgrasp::quality::epsilon_linf(k.prepared.grasp()).unwrap_or(-1.0)
     });
     run("volume_l1/force_closed", &small_closed, &|k| {
         volume_of(k.prepared.points()).unwrap_or(-1.0)
     });
     run("force_closure_lp/mixed", &small_mixed, &|k| {
-        feelgrasp::closure::force_closure_lp(k.grasp).margin
+        feelgrasp::closure::force_closure_lp(k.prepared.grasp()).margin
     });
     run("force_closure_socp/mixed", &small_mixed, &|k| {
-        feelgrasp::closure::force_closure_socp(k.grasp).margin
+        feelgrasp::closure::force_closure_socp(k.prepared.grasp()).margin
     });
     g.finish();
 }

@@ -241,7 +241,7 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
     if options.exact_cone {
         out.force_closure_exact = Some(force_closure_socp(grasp).verdict);
     }
-    if options.contact_plane && grasp.model == ContactModel::Hard && grasp.contacts.len() == 3 {
+    if options.contact_plane && quality::three_hard_fingers(grasp) {
         out.contact_plane = Some(crate::closure::three_contact_closure(
             &grasp.contacts,
             grasp.edges,

@@ -4,7 +4,10 @@
 //! extreme torque scales and far reference points, and grasps on the
 //! boundary of closure.
 
-use feelgrasp::closure::{cone_edges, force_closure_lp, three_contact_closure, ThreeContact};
+use feelgrasp::closure::{
+    cone_edges, force_closure_lp, three_contact_closure, three_contact_internal_forces,
+    ThreeContact,
+};
 use feelgrasp::quality::{epsilon_l1, epsilon_l1_of, force_closure, GraspWrenches};
 use feelgrasp::{grasp::default_torque_scale, Contact, ContactModel, Grasp};
 use nalgebra::Vector3;
@@ -336,4 +339,38 @@ proptest::proptest! {
         let mut tally = Tally::default();
         check(&grasp(p, n, mu, edges, 1.0, V::zeros()), &mut tally);
     }
+}
+
+#[test]
+fn internal_forces_balance_and_sit_inside_their_cones() {
+    // Checked from first principles: net force and moment (about any point)
+    // vanish, and each force is on the inner side of every side of its
+    // pyramid, the side through edges e_k, e_k+1 having normal e_k x e_k+1.
+    let mut rng = ChaCha8Rng::seed_from_u64(14);
+    let mut found = 0;
+    for _ in 0..400 {
+        let g = random_grasp(&mut rng, 0.5, 8);
+        let Ok(forces) = three_contact_internal_forces(&g.contacts, 8) else {
+            continue;
+        };
+        found += 1;
+        let scale = forces.iter().map(|f| f.norm()).fold(0.0, f64::max);
+        let net: V = forces.iter().sum();
+        let moment: V = g
+            .contacts
+            .iter()
+            .zip(&forces)
+            .map(|(c, f)| c.point.cross(f))
+            .sum();
+        assert!(net.norm() < 1e-12 * scale && moment.norm() < 1e-12 * scale);
+        for (c, f) in g.contacts.iter().zip(&forces) {
+            let e = cone_edges(&c.normal, c.mu, 8);
+            for k in 0..8 {
+                assert!(e[k].cross(&e[(k + 1) % 8]).dot(f) > 0.0, "{g:?}");
+            }
+        }
+        // The grasp these forces hold is force-closed by the exact method.
+        assert!(epsilon_l1_of(&g.all_primitive_wrenches()).unwrap() > 0.0);
+    }
+    assert!(found > 50, "{found}");
 }

@@ -161,10 +161,9 @@ enum Nearest {
 /// `first`, it stops at the first iterate that has every point on its
 /// positive side (a separating direction, not the nearest point).
 fn nearest_point(points: &[V3], first: bool) -> Nearest {
-    let start = 0;
     let (mut corral, mut index, mut weight) = ([V3::zeros(); 4], [usize::MAX; 4], [0.0f64; 4]);
-    corral[0] = points[start];
-    index[0] = start;
+    corral[0] = points[0];
+    index[0] = 0;
     weight[0] = 1.0;
     let mut k = 1;
     let mut x = corral[0];
@@ -398,13 +397,15 @@ fn internal_force(contacts: &[Contact], edges: usize, best: bool) -> Stage {
     }
     // Often the mean of the six normals already has every one on its
     // positive side: a strictly feasible t without the nearest point.
-    let mean: V3 = bounds.iter().sum();
-    if !best && bounds.iter().all(|g| g.dot(&mean) > 0.0) {
-        return Stage::Feasible {
-            t: mean,
-            sides,
-            angles,
-        };
+    if !best {
+        let mean: V3 = bounds.iter().sum();
+        if bounds.iter().all(|g| g.dot(&mean) > 0.0) {
+            return Stage::Feasible {
+                t: mean,
+                sides,
+                angles,
+            };
+        }
     }
     match nearest_point(&bounds, !best) {
         Nearest::Point(t) => Stage::Feasible { t, sides, angles },
@@ -454,15 +455,13 @@ pub fn three_contact_closure(
     edges: usize,
     torque_scale: f64,
 ) -> ThreeContact {
-    let (t, sides, angles) = match internal_force(contacts, edges, true) {
-        Stage::Answer(answer) => return answer,
-        Stage::Feasible {
-            t, sides, angles, ..
-        } => (t, sides, angles),
-    };
     if !torque_scale.is_finite() {
         return ThreeContact::Undecided;
     }
+    let (t, sides, angles) = match internal_force(contacts, edges, true) {
+        Stage::Answer(answer) => return answer,
+        Stage::Feasible { t, sides, angles } => (t, sides, angles),
+    };
     match certificate(contacts, &t, &sides, &angles, torque_scale) {
         Some(margin) if margin >= CLOSED_MARGIN => ThreeContact::Closed { margin },
         _ => ThreeContact::Undecided,

@@ -91,10 +91,16 @@ pub fn origin_strictly_inside(points: &[V6]) -> Result<bool, QualityError> {
     }
 }
 
+/// Three hard-finger contacts: the grasps the contact-plane test
+/// ([`crate::closure::three_contact`]) is for.
+pub(crate) fn three_hard_fingers(grasp: &Grasp) -> bool {
+    grasp.model == ContactModel::Hard && grasp.contacts.len() == 3
+}
+
 /// The answer of the contact-plane test for three hard fingers
 /// ([`three_contact_closure`]), when it has one.
 fn three_contact_verdict(grasp: &Grasp) -> Option<bool> {
-    if grasp.model != ContactModel::Hard || grasp.contacts.len() != 3 {
+    if !three_hard_fingers(grasp) {
         return None;
     }
     match three_contact_closure(&grasp.contacts, grasp.edges, grasp.torque_scale) {
@@ -120,8 +126,7 @@ pub fn force_closure(grasp: &Grasp) -> Result<bool, QualityError> {
 /// when the plane of three hard fingers refutes closure
 /// ([`three_contact_refutes`]), else the exact method on the wrenches.
 fn grasp_epsilon_l1(grasp: &Grasp, points: &[V6]) -> Result<f64, QualityError> {
-    let three_hard = grasp.model == ContactModel::Hard && grasp.contacts.len() == 3;
-    if three_hard && three_contact_refutes(&grasp.contacts, grasp.edges) {
+    if three_hard_fingers(grasp) && three_contact_refutes(&grasp.contacts, grasp.edges) {
         return Ok(0.0);
     }
     epsilon_l1_of(points)
@@ -145,6 +150,11 @@ impl<'g> GraspWrenches<'g> {
             grasp,
             points: grasp.all_primitive_wrenches(),
         }
+    }
+
+    /// The grasp.
+    pub fn grasp(&self) -> &'g Grasp {
+        self.grasp
     }
 
     /// The wrenches.
