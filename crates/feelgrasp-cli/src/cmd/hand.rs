@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use feelgrasp::hand::urdf_in::{from_urdf_file, side_from_json};
-use feelgrasp::hand::urdf_out::{link_meshes, to_side_file, to_urdf_with_meshes};
+use feelgrasp::hand::urdf_out::{link_meshes, to_side_file, write_urdf, UrdfOptions};
 use feelgrasp::hand::voxel::write_ply;
 use feelgrasp::hand::{builtin, HandError, HandModel, Pamh, PamhParams, Workspace};
 use nalgebra::Vector3;
@@ -108,6 +108,10 @@ enum HandCommand {
         hand: HandChoice,
         /// Output folder (created if missing).
         dir: PathBuf,
+        /// Density of the links' solids for the inertials, kg/m^3
+        /// (default aluminium).
+        #[arg(long, default_value_t = feelgrasp::hand::inertia::ALUMINIUM_DENSITY)]
+        density: f64,
     },
 }
 
@@ -141,7 +145,7 @@ pub fn run(args: HandArgs) -> anyhow::Result<()> {
             joints,
             forces,
         } => super::hand_forces::forces_cmd(&hand, joints.as_deref(), &forces),
-        HandCommand::ExportUrdf { hand, dir } => export(&hand, &dir),
+        HandCommand::ExportUrdf { hand, dir, density } => export(&hand, &dir, density),
     }
 }
 
@@ -457,8 +461,13 @@ fn workspace(c: &HandChoice, resolution: &str, ply: Option<&Path>) -> anyhow::Re
     print(c.json, &value, t)
 }
 
-fn export(c: &HandChoice, dir: &Path) -> anyhow::Result<()> {
+fn export(c: &HandChoice, dir: &Path, density: f64) -> anyhow::Result<()> {
     let h = load(c)?;
+    let opts = UrdfOptions {
+        mesh_prefix: Some("meshes/"),
+        density,
+    };
+    let text = write_urdf(&h.model, &opts).map_err(|e| bad_input(format!("--density: {e}")))?;
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let name: String = h
         .model
@@ -480,10 +489,10 @@ fn export(c: &HandChoice, dir: &Path) -> anyhow::Result<()> {
     let mut written = Vec::new();
     for (file, stl) in link_meshes(&h.model) {
         let path = meshes.join(file);
-        write_atomically(&path, stl.as_bytes())?;
+        write_atomically(&path, &stl)?;
         written.push(path.display().to_string());
     }
-    write_atomically(&urdf, to_urdf_with_meshes(&h.model, "meshes/").as_bytes())?;
+    write_atomically(&urdf, text.as_bytes())?;
     let side_json = serde_json::to_string_pretty(&to_side_file(&h.model)).context("side file")?;
     write_atomically(&side, side_json.as_bytes())?;
     let value = json!({"urdf": urdf.display().to_string(), "side": side.display().to_string(), "meshes": written});

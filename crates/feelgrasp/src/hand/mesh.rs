@@ -1,7 +1,6 @@
 //! Triangle meshes of the collision shapes (capsules, balls, cylinders,
-//! boxes) for exported URDF visuals, written as ASCII STL.
-
-use std::fmt::Write as _;
+//! boxes, hulls) for exported URDF visuals, written as binary STL, and the
+//! half-disc prism of the PAMH palm.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
@@ -44,10 +43,19 @@ impl TriMesh {
             .sum()
     }
 
-    /// ASCII STL text.
-    pub fn to_stl(&self, name: &str) -> String {
-        let mut s = String::new();
-        let _ = writeln!(s, "solid {name}");
+    /// Binary STL bytes: an 80-byte header naming the mesh, the triangle
+    /// count (u32, little endian), then per triangle its unit normal and
+    /// three vertices as little-endian f32 and a zero attribute word. Binary
+    /// rather than ASCII because PyBullet and MuJoCo read only binary STL.
+    pub fn to_binary_stl(&self, name: &str) -> Vec<u8> {
+        let mut out = Vec::with_capacity(84 + 50 * self.triangles.len());
+        let mut header = [b' '; 80];
+        let label = format!("feelgrasp mesh {name}");
+        for (h, c) in header.iter_mut().zip(label.bytes()) {
+            *h = c;
+        }
+        out.extend_from_slice(&header);
+        out.extend_from_slice(&(self.triangles.len() as u32).to_le_bytes());
         for t in &self.triangles {
             let (a, b, c) = (
                 self.vertices[t[0]],
@@ -56,16 +64,14 @@ impl TriMesh {
             );
             let n = (b - a).cross(&(c - a));
             let n = if n.norm() > 0.0 { n.normalize() } else { n };
-            let _ = writeln!(s, "  facet normal {} {} {}", n.x, n.y, n.z);
-            let _ = writeln!(s, "    outer loop");
-            for p in [a, b, c] {
-                let _ = writeln!(s, "      vertex {} {} {}", p.x, p.y, p.z);
+            for p in [n, a, b, c] {
+                for x in p.iter() {
+                    out.extend_from_slice(&(*x as f32).to_le_bytes());
+                }
             }
-            let _ = writeln!(s, "    endloop");
-            let _ = writeln!(s, "  endfacet");
+            out.extend_from_slice(&[0u8; 2]);
         }
-        let _ = writeln!(s, "endsolid {name}");
-        s
+        out
     }
 }
 
@@ -90,24 +96,25 @@ fn revolve(
     rings: &[(Vector3<f64>, f64)],
     north: Vector3<f64>,
     w: &Vector3<f64>,
+    around: usize,
 ) -> TriMesh {
     let (u, v) = basis(w);
     let mut m = TriMesh::default();
     m.vertices.push(south);
     for (c, r) in rings {
-        for k in 0..AROUND {
-            let a = std::f64::consts::TAU * k as f64 / AROUND as f64;
+        for k in 0..around {
+            let a = std::f64::consts::TAU * k as f64 / around as f64;
             m.vertices.push(c + (u * a.cos() + v * a.sin()) * *r);
         }
     }
     let north_i = m.vertices.len();
     m.vertices.push(north);
-    let ring = |i: usize, k: usize| 1 + i * AROUND + k % AROUND;
-    for k in 0..AROUND {
+    let ring = |i: usize, k: usize| 1 + i * around + k % around;
+    for k in 0..around {
         m.triangles.push([0, ring(0, k + 1), ring(0, k)]);
     }
     for i in 0..rings.len().saturating_sub(1) {
-        for k in 0..AROUND {
+        for k in 0..around {
             m.triangles
                 .push([ring(i, k), ring(i, k + 1), ring(i + 1, k + 1)]);
             m.triangles
@@ -115,15 +122,28 @@ fn revolve(
         }
     }
     let last = rings.len() - 1;
-    for k in 0..AROUND {
+    for k in 0..around {
         m.triangles
             .push([north_i, ring(last, k), ring(last, k + 1)]);
     }
     m
 }
 
-/// The mesh of a capsule (a ball when `a == b`).
+/// The mesh of a capsule (a ball when `a == b`), inscribed in it.
 pub fn capsule_mesh(a: &Vector3<f64>, b: &Vector3<f64>, r: f64) -> TriMesh {
+    capsule_mesh_with(a, b, r, AROUND, HEMI)
+}
+
+/// The mesh of a capsule with `around` segments about its axis and `hemi`
+/// latitude steps per end cap; its vertices lie on the capsule's surface.
+pub fn capsule_mesh_with(
+    a: &Vector3<f64>,
+    b: &Vector3<f64>,
+    r: f64,
+    around: usize,
+    hemi: usize,
+) -> TriMesh {
+    let (around, hemi) = (around.max(3), hemi.max(1));
     let d = b - a;
     let w = if d.norm() > 1e-15 {
         d.normalize()
@@ -131,16 +151,16 @@ pub fn capsule_mesh(a: &Vector3<f64>, b: &Vector3<f64>, r: f64) -> TriMesh {
         Vector3::z()
     };
     let mut rings = Vec::new();
-    let step = std::f64::consts::FRAC_PI_2 / HEMI as f64;
-    for k in 1..=HEMI {
+    let step = std::f64::consts::FRAC_PI_2 / hemi as f64;
+    for k in 1..=hemi {
         let phi = -std::f64::consts::FRAC_PI_2 + k as f64 * step;
         rings.push((a + w * (r * phi.sin()), r * phi.cos()));
     }
-    for k in 0..HEMI {
+    for k in 0..hemi {
         let phi = k as f64 * step;
         rings.push((b + w * (r * phi.sin()), r * phi.cos()));
     }
-    revolve(a - w * r, &rings, b + w * r, &w)
+    revolve(a - w * r, &rings, b + w * r, &w, around)
 }
 
 /// The mesh of a shape in its link frame (`None` for meshes).
@@ -156,7 +176,7 @@ pub fn shape_mesh(s: &Shape) -> Option<TriMesh> {
             let a = (pose * Point3::new(0.0, 0.0, -half_length)).coords;
             let b = (pose * Point3::new(0.0, 0.0, *half_length)).coords;
             let w = pose.rotation * Vector3::z();
-            Some(revolve(a, &[(a, *radius), (b, *radius)], b, &w))
+            Some(revolve(a, &[(a, *radius), (b, *radius)], b, &w, AROUND))
         }
         Shape::Cuboid { pose, half_extents } => Some(box_mesh(pose, half_extents)),
         Shape::Hull {
@@ -204,4 +224,39 @@ pub fn link_mesh(link: &Link) -> Option<TriMesh> {
         }
     }
     (!m.triangles.is_empty()).then_some(m)
+}
+
+/// Arc segments of the half-disc palm (the inscribed polygon holds
+/// `sin(pi/64) / (pi/64)` = 99.96 % of the half-disc's area).
+pub const HALF_DISC_SEGMENTS: usize = 64;
+
+/// The prism over the half-disc `x >= 0, x^2 + y^2 <= radius^2` between
+/// `z = -thickness` and `z = 0` (the PAMH palm plate), its arc an inscribed
+/// polygon of `segments` sides. Convex, closed and outward wound; every
+/// vertex is a corner (the faces are fans from the arc's first vertex), so
+/// it serves as a [`Shape::Hull`] directly.
+pub fn half_disc_prism(radius: f64, thickness: f64, segments: usize) -> TriMesh {
+    let n = segments.max(2);
+    let mut m = TriMesh::default();
+    for z in [0.0, -thickness] {
+        for k in 0..=n {
+            let a = -std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * k as f64 / n as f64;
+            m.vertices
+                .push(Vector3::new(radius * a.cos(), radius * a.sin(), z));
+        }
+    }
+    let top = |k: usize| k;
+    let bottom = |k: usize| n + 1 + k;
+    // Top (normal +z: counter-clockwise seen from above) and bottom faces.
+    for k in 1..n {
+        m.triangles.push([top(0), top(k), top(k + 1)]);
+        m.triangles.push([bottom(0), bottom(k + 1), bottom(k)]);
+    }
+    // The arc's sides and the flat side along the diameter (x = 0).
+    for k in 0..=n {
+        let j = (k + 1) % (n + 1);
+        m.triangles.push([top(k), bottom(k), bottom(j)]);
+        m.triangles.push([top(k), bottom(j), top(j)]);
+    }
+    m
 }

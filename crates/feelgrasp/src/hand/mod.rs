@@ -27,6 +27,7 @@ pub mod error;
 pub mod fk;
 pub mod ik_dls;
 pub mod ik_pamh;
+pub mod inertia;
 pub mod jacobian;
 pub mod mesh;
 pub mod model;

@@ -147,6 +147,26 @@ pub struct Pamh {
     a1: [Isometry3<f64>; 3],
 }
 
+/// The palm plate: the half-disc of radius `palm_radius` (arc on the +x
+/// side, centre at the origin) and thickness `2 palm_half_thickness` below
+/// z = 0, as the convex hull of its prism
+/// ([`super::mesh::half_disc_prism`]).
+pub fn palm_shape(p: &PamhParams) -> Shape {
+    let m = super::mesh::half_disc_prism(
+        p.palm_radius,
+        2.0 * p.palm_half_thickness,
+        super::mesh::HALF_DISC_SEGMENTS,
+    );
+    Shape::Hull {
+        vertices: m.vertices,
+        triangles: m
+            .triangles
+            .iter()
+            .map(|t| [t[0] as u32, t[1] as u32, t[2] as u32])
+            .collect(),
+    }
+}
+
 /// Rotation whose columns are the finger axes `x_f`, `y_f`, `z_f`.
 fn frame_rotation(x: Vector3<f64>, y: Vector3<f64>, z: Vector3<f64>) -> UnitQuaternion<f64> {
     let m = Matrix3::from_columns(&[x, y, z]);
@@ -182,14 +202,7 @@ impl Pamh {
         let t = p.half_thickness;
         let mut links = vec![Link {
             name: "palm".into(),
-            shapes: vec![Shape::Cuboid {
-                pose: Isometry3::translation(0.5 * p.palm_radius, 0.0, -p.palm_half_thickness),
-                half_extents: Vector3::new(
-                    0.5 * p.palm_radius,
-                    p.palm_radius,
-                    p.palm_half_thickness,
-                ),
-            }],
+            shapes: vec![palm_shape(p)],
         }];
         let mut joints = Vec::new();
         let mut fingers = Vec::new();

@@ -1,13 +1,38 @@
-//! Writes a hand model as URDF (standard elements only, so that any URDF
-//! tool loads it) and its side file. Capsules become a cylinder and two
-//! spheres; link and joint names are the model's.
+//! Writes a hand model as URDF and its side file. Standard elements only,
+//! so that any URDF tool loads it, plus MuJoCo's `<mujoco><compiler/>`
+//! extension (which other tools ignore) so that MuJoCo keeps every link as
+//! a body and finds the meshes. Capsules become a cylinder and two spheres;
+//! link and joint names are the model's; every link has an `<inertial>` of
+//! its collision solid (see [`super::inertia`]).
 
 use std::fmt::Write as _;
 
-use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 
+use super::error::{HandError, Result};
+use super::inertia::{hand_inertials, Inertial, ALUMINIUM_DENSITY};
 use super::model::{HandModel, JointKind, Shape};
 use super::side::{SideFile, SideFinger, SidePad, SideTaxel};
+
+/// What a URDF export writes besides the kinematics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UrdfOptions<'a> {
+    /// `Some(PREFIX)`: visuals are the link meshes `PREFIX{link}.stl` and
+    /// hulls collide as the meshes `PREFIX{link}_hull{k}.stl` (the files of
+    /// [`link_meshes`]); `None`: primitives only, a hull as its bounding box.
+    pub mesh_prefix: Option<&'a str>,
+    /// Density of the links' solids (kg/m^3).
+    pub density: f64,
+}
+
+impl Default for UrdfOptions<'_> {
+    fn default() -> Self {
+        UrdfOptions {
+            mesh_prefix: None,
+            density: ALUMINIUM_DENSITY,
+        }
+    }
+}
 
 fn xyz(v: &Vector3<f64>) -> String {
     format!("{} {} {}", v.x, v.y, v.z)
@@ -85,11 +110,20 @@ fn geometries(s: &Shape) -> Vec<(Isometry3<f64>, String)> {
                 format!("<box size=\"{}\"/>", xyz(&(half_extents * 2.0))),
             )]
         }
-        // URDF holds no hulls: their bounding capsule, written as a capsule.
-        Shape::Hull { .. } => match s.core() {
-            Some((a, b, radius)) => geometries(&Shape::Capsule { a, b, radius }),
-            None => Vec::new(),
-        },
+        // URDF holds no hulls: their bounding box, unless written as meshes.
+        Shape::Hull { vertices, .. } => {
+            let Some(first) = vertices.first() else {
+                return Vec::new();
+            };
+            let (lo, hi) = vertices
+                .iter()
+                .fold((*first, *first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+            let c = (lo + hi) * 0.5;
+            vec![(
+                Isometry3::translation(c.x, c.y, c.z),
+                format!("<box size=\"{}\"/>", xyz(&(hi - lo))),
+            )]
+        }
         Shape::Mesh {
             pose,
             filename,
@@ -105,22 +139,33 @@ fn geometries(s: &Shape) -> Vec<(Isometry3<f64>, String)> {
     }
 }
 
-/// The URDF text of a hand, visuals and collisions as primitives.
+/// The URDF text of a hand, visuals and collisions as primitives, links of
+/// aluminium.
 pub fn to_urdf(hand: &HandModel) -> String {
-    to_urdf_with(hand, None)
+    write_default(hand, UrdfOptions::default())
 }
 
 /// The URDF text of a hand whose visuals are the meshes `PREFIX{link}.stl`
-/// (see [`link_meshes`]); collisions stay primitives.
+/// (see [`link_meshes`]), links of aluminium; collisions stay primitives,
+/// except hulls, which collide as their own meshes.
 pub fn to_urdf_with_meshes(hand: &HandModel, prefix: &str) -> String {
-    to_urdf_with(hand, Some(prefix))
+    write_default(
+        hand,
+        UrdfOptions {
+            mesh_prefix: Some(prefix),
+            ..UrdfOptions::default()
+        },
+    )
 }
 
-/// The file name of a link's mesh: `{link}.stl`, characters other than
-/// letters, digits, `_`, `-` and `.` replaced by `_`.
-pub fn mesh_file_name(link: &str) -> String {
-    let safe: String = link
-        .chars()
+fn write_default(hand: &HandModel, opts: UrdfOptions) -> String {
+    // The default density is valid, so this cannot fail.
+    write_urdf(hand, &opts).unwrap_or_else(|e| panic!("URDF export: {e}"))
+}
+
+/// Letters, digits, `_`, `-` and `.` of a link name; others become `_`.
+fn safe_name(link: &str) -> String {
+    link.chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() || "_-.".contains(c) {
                 c
@@ -128,30 +173,100 @@ pub fn mesh_file_name(link: &str) -> String {
                 '_'
             }
         })
-        .collect();
-    format!("{safe}.stl")
-}
-
-/// STL files (name, ASCII text) of every link with geometry.
-pub fn link_meshes(hand: &HandModel) -> Vec<(String, String)> {
-    hand.links
-        .iter()
-        .filter_map(|l| {
-            super::mesh::link_mesh(l).map(|m| (mesh_file_name(&l.name), m.to_stl(&l.name)))
-        })
         .collect()
 }
 
-fn to_urdf_with(hand: &HandModel, mesh_prefix: Option<&str>) -> String {
+/// The file name of a link's mesh: `{link}.stl`, characters other than
+/// letters, digits, `_`, `-` and `.` replaced by `_`.
+pub fn mesh_file_name(link: &str) -> String {
+    format!("{}.stl", safe_name(link))
+}
+
+/// The file name of the collision mesh of a link's hull, shape `k` of the
+/// link: `{link}_hull{k}.stl`, the name made safe as in [`mesh_file_name`].
+pub fn hull_file_name(link: &str, k: usize) -> String {
+    format!("{}_hull{k}.stl", safe_name(link))
+}
+
+/// Binary STL files (name, bytes): the visual mesh of every link with
+/// geometry, then the collision mesh of every hull.
+pub fn link_meshes(hand: &HandModel) -> Vec<(String, Vec<u8>)> {
+    let mut out: Vec<(String, Vec<u8>)> = hand
+        .links
+        .iter()
+        .filter_map(|l| {
+            super::mesh::link_mesh(l)
+                .map(|m| (mesh_file_name(&l.name), m.to_binary_stl(&l.name)))
+        })
+        .collect();
+    for l in &hand.links {
+        for (k, s) in l.shapes.iter().enumerate() {
+            if let (Shape::Hull { .. }, Some(m)) = (s, super::mesh::shape_mesh(s)) {
+                out.push((hull_file_name(&l.name, k), m.to_binary_stl(&l.name)));
+            }
+        }
+    }
+    out
+}
+
+/// The `<inertial>` element: mass, centre of mass as the origin (axes those
+/// of the link) and the inertia tensor about it. Numbers in Rust's `{:?}`
+/// form, which switches to exponents for tiny values (`1e-12`, not twelve
+/// zeros); every URDF reader parses both.
+fn inertial_element(i: &Inertial) -> String {
+    let m: &Matrix3<f64> = &i.inertia;
+    let c = &i.center_of_mass;
+    format!(
+        "<inertial><origin xyz=\"{:?} {:?} {:?}\" rpy=\"0 0 0\"/><mass value=\"{:?}\"/>\
+         <inertia ixx=\"{:?}\" ixy=\"{:?}\" ixz=\"{:?}\" iyy=\"{:?}\" iyz=\"{:?}\" izz=\"{:?}\"/></inertial>",
+        c.x,
+        c.y,
+        c.z,
+        i.mass,
+        m[(0, 0)],
+        m[(0, 1)],
+        m[(0, 2)],
+        m[(1, 1)],
+        m[(1, 2)],
+        m[(2, 2)]
+    )
+}
+
+/// The URDF text of a hand. Errors when the density is not a positive
+/// number.
+pub fn write_urdf(hand: &HandModel, opts: &UrdfOptions) -> Result<String> {
+    if !(opts.density.is_finite() && opts.density > 0.0) {
+        return Err(HandError::BadArgument(format!(
+            "density must be a positive number of kg/m^3, got {}",
+            opts.density
+        )));
+    }
+    let inertials = hand_inertials(hand, opts.density);
+    let mesh_prefix = opts.mesh_prefix;
     let mut s = String::new();
     let _ = writeln!(s, "<?xml version=\"1.0\"?>");
     let _ = writeln!(
         s,
-        "<!-- Written by feelgrasp: palm frame z along the palm normal, SI units. -->"
+        "<!-- Written by feelgrasp: palm frame z along the palm normal, SI units; \
+         inertials of the collision solids at {} kg/m^3. -->",
+        opts.density
     );
     let _ = writeln!(s, "<robot name=\"{}\">", esc(&hand.name));
-    for l in &hand.links {
+    // MuJoCo: keep links joined by fixed joints as bodies of their own (its
+    // default fuses them, and fuses the palm into the world, losing its
+    // mass), keep the visual meshes, and look for meshes in their folder
+    // (MuJoCo drops the folder from a URDF mesh's file name).
+    let meshdir = mesh_prefix
+        .and_then(|p| p.rfind('/').map(|k| &p[..=k]))
+        .map(|d| format!(" meshdir=\"{}\"", esc(d)))
+        .unwrap_or_default();
+    let _ = writeln!(
+        s,
+        "  <mujoco><compiler fusestatic=\"false\" discardvisual=\"false\"{meshdir}/></mujoco>"
+    );
+    for (l, inertial) in hand.links.iter().zip(&inertials) {
         let _ = writeln!(s, "  <link name=\"{}\">", esc(&l.name));
+        let _ = writeln!(s, "    {}", inertial_element(inertial));
         let meshed = mesh_prefix.filter(|_| super::mesh::link_mesh(l).is_some());
         if let Some(prefix) = meshed {
             let _ = writeln!(
@@ -167,7 +282,17 @@ fn to_urdf_with(hand: &HandModel, mesh_prefix: Option<&str>) -> String {
         } else {
             &["visual", "collision"]
         };
-        for shape in &l.shapes {
+        for (k, shape) in l.shapes.iter().enumerate() {
+            if let (Some(prefix), Shape::Hull { .. }) = (meshed, shape) {
+                let _ = writeln!(
+                    s,
+                    "    <collision>{}<geometry><mesh filename=\"{}{}\"/></geometry></collision>",
+                    origin(&Isometry3::identity()),
+                    esc(prefix),
+                    esc(&hull_file_name(&l.name, k))
+                );
+                continue;
+            }
             for (pose, g) in geometries(shape) {
                 for tag in tags {
                     let _ = writeln!(
@@ -223,7 +348,7 @@ fn to_urdf_with(hand: &HandModel, mesh_prefix: Option<&str>) -> String {
         let _ = writeln!(s, "  </joint>");
     }
     let _ = writeln!(s, "</robot>");
-    s
+    Ok(s)
 }
 
 /// The side file of a hand (fingers, taxels, drives by name).

@@ -209,6 +209,13 @@ fn link_volume(hand: &HandModel, link: usize, lattice: &Lattice) -> VoxelSet {
                 mark_solid(&mut set, pose, &h, lattice, |p| p.x.hypot(p.y) <= *radius);
                 continue;
             }
+            super::model::Shape::Hull {
+                vertices,
+                triangles,
+            } => {
+                mark_hull(&mut set, vertices, triangles, lattice);
+                continue;
+            }
             _ => {}
         }
         let Some((a, b, r)) = shape.core() else {
@@ -217,6 +224,33 @@ fn link_volume(hand: &HandModel, link: usize, lattice: &Lattice) -> VoxelSet {
         mark_offset(&mut set, &[(a, b)], r, lattice);
     }
     set
+}
+
+/// Marks the voxels whose centre lies in a convex hull: behind the plane of
+/// every (outward) triangle, within 1e-12 m.
+fn mark_hull(set: &mut VoxelSet, vertices: &[Vector3<f64>], triangles: &[[u32; 3]], l: &Lattice) {
+    let Some(first) = vertices.first() else {
+        return;
+    };
+    let (lo, hi) = vertices
+        .iter()
+        .fold((*first, *first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let c = (lo + hi) * 0.5;
+    let planes: Vec<(Vector3<f64>, f64)> = triangles
+        .iter()
+        .filter_map(|t| {
+            let [a, b, d] = t.map(|i| vertices[i as usize]);
+            let n = (b - a).cross(&(d - a));
+            (n.norm() > 0.0).then(|| {
+                let n = n.normalize();
+                (n, n.dot(&(a - c)))
+            })
+        })
+        .collect();
+    let pose = Isometry3::translation(c.x, c.y, c.z);
+    mark_solid(set, &pose, &((hi - lo) * 0.5), l, |p| {
+        planes.iter().all(|(n, d)| n.dot(&p.coords) <= d + 1e-12)
+    });
 }
 
 /// Marks the voxels whose centre lies within `r` of segments.
