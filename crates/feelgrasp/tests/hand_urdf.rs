@@ -2,7 +2,7 @@
 //! input as typed errors, and FK of the exported URDF by an independent
 //! URDF library (yourdfpy, Python; skipped with a message when missing).
 
-use std::process::Command;
+mod pytools;
 
 use feelgrasp::hand::urdf_in::{from_urdf, side_from_json};
 use feelgrasp::hand::urdf_out::{to_side_file, to_urdf};
@@ -189,16 +189,7 @@ fn malformed_urdf_is_a_typed_error() {
 
 #[test]
 fn exported_urdf_fk_matches_an_independent_library() {
-    let ok = Command::new("python3")
-        .args(["-c", "import yourdfpy, numpy"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !ok {
-        if std::env::var_os("FEELGRASP_REQUIRE_PYTHON").is_some() {
-            panic!("FEELGRASP_REQUIRE_PYTHON is set but python3 with yourdfpy is missing");
-        }
-        eprintln!("skipped: python3 with yourdfpy not found (pip install yourdfpy)");
+    if !pytools::have(&["yourdfpy", "numpy"]) {
         return;
     }
     let dir = std::env::temp_dir().join(format!("feelgrasp-urdf-{}", std::process::id()));
@@ -233,19 +224,7 @@ fn exported_urdf_fk_matches_an_independent_library() {
             serde_json::json!({ "joints": names, "cases": cases }).to_string(),
         )
         .unwrap();
-        let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/urdf_fk_check.py");
-        let out = Command::new("python3")
-            .arg(script)
-            .arg(&urdf)
-            .arg(&json)
-            .output()
-            .unwrap();
-        let text = String::from_utf8_lossy(&out.stdout);
-        assert!(
-            out.status.success(),
-            "{name}: {text} {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let text = pytools::run("urdf_fk_check.py", &[&urdf, &json]);
         let err: f64 = text
             .trim()
             .strip_prefix("max_error ")
@@ -317,16 +296,7 @@ fn exported_meshes_are_closed_and_match_the_shapes() {
 #[test]
 fn exported_meshes_load_in_an_independent_library() {
     use feelgrasp::hand::urdf_out::{link_meshes, to_urdf_with_meshes};
-    let ok = Command::new("python3")
-        .args(["-c", "import yourdfpy, trimesh"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !ok {
-        if std::env::var_os("FEELGRASP_REQUIRE_PYTHON").is_some() {
-            panic!("FEELGRASP_REQUIRE_PYTHON is set but python3 with yourdfpy is missing");
-        }
-        eprintln!("skipped: python3 with yourdfpy not found (pip install yourdfpy)");
+    if !pytools::have(&["yourdfpy", "trimesh"]) {
         return;
     }
     let dir = std::env::temp_dir().join(format!("feelgrasp-mesh-{}", std::process::id()));
@@ -339,19 +309,47 @@ fn exported_meshes_load_in_an_independent_library() {
     let urdf = dir.join("pamh.urdf");
     std::fs::write(&urdf, to_urdf_with_meshes(&hand, "meshes/")).unwrap();
     let script = "import sys, yourdfpy\nr = yourdfpy.URDF.load(sys.argv[1], load_meshes=True)\ng = r.scene.geometry\nprint(len(g), all(m.is_watertight for m in g.values()))";
-    let out = Command::new("python3")
-        .args(["-c", script])
-        .arg(&urdf)
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{text} {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert_eq!(text.trim(), format!("{} True", meshes.len()));
+    let text = pytools::run_code(script, &[&urdf]);
+    let visuals = hand
+        .links
+        .iter()
+        .filter(|l| feelgrasp::hand::mesh::link_mesh(l).is_some())
+        .count();
+    assert_eq!(text.trim(), format!("{visuals} True"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn exported_stl_is_binary_and_reads_back_as_the_same_triangles() {
+    use feelgrasp::hand::mesh::link_mesh;
+    use feelgrasp::hand::urdf_out::{link_meshes, mesh_file_name};
+    let hand = Pamh::builtin().model;
+    let files = link_meshes(&hand);
+    for link in &hand.links {
+        let Some(mesh) = link_mesh(link) else {
+            continue;
+        };
+        let name = mesh_file_name(&link.name);
+        let (_, bytes) = files.iter().find(|(f, _)| *f == name).unwrap();
+        // Binary: 84 header bytes and 50 per triangle, and no "solid" start,
+        // which readers take for ASCII.
+        assert_eq!(bytes.len(), 84 + 50 * mesh.triangles.len(), "{name}");
+        assert!(!bytes.starts_with(b"solid"), "{name}");
+        let stl = stl_io::read_stl(&mut std::io::Cursor::new(bytes)).unwrap();
+        assert_eq!(stl.faces.len(), mesh.triangles.len(), "{name}");
+        for (face, t) in stl.faces.iter().zip(&mesh.triangles) {
+            let corners: Vec<Vector3<f64>> = t.iter().map(|&i| mesh.vertices[i]).collect();
+            for (k, &v) in face.vertices.iter().enumerate() {
+                let p = stl.vertices[v];
+                let got = Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64);
+                // f32 coordinates: within half an ulp of 0.1 m.
+                assert!((got - corners[k]).norm() < 1e-8, "{name}: {got:?} {:?}", corners[k]);
+            }
+            let n = (corners[1] - corners[0]).cross(&(corners[2] - corners[0])).normalize();
+            let got = Vector3::new(face.normal[0] as f64, face.normal[1] as f64, face.normal[2] as f64);
+            assert!((got - n).norm() < 1e-6, "{name}: normal {got:?} vs {n:?}");
+        }
+    }
 }
 
 #[test]
