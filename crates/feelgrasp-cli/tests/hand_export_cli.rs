@@ -47,7 +47,10 @@ fn export_writes_binary_meshes_and_inertials_at_the_density() {
     // Default aluminium: the half-disc palm, rho pi R^2 t / 2 (a 64-gon: 4e-4 short).
     let disc = 2700.0 * std::f64::consts::PI * 0.05f64.powi(2) / 2.0 * 0.01;
     let palm = mass(&al, "palm");
-    assert!(palm < disc && palm > disc * (1.0 - 5e-4), "{palm} vs {disc}");
+    assert!(
+        palm < disc && palm > disc * (1.0 - 5e-4),
+        "{palm} vs {disc}"
+    );
     for link in ["palm", "f0_d2", "f2_d3"] {
         let ratio = mass(&pla, link) / mass(&al, link);
         assert!((ratio - 1250.0 / 2700.0).abs() < 1e-12, "{link}: {ratio}");
@@ -65,7 +68,12 @@ fn export_writes_binary_meshes_and_inertials_at_the_density() {
 #[test]
 fn a_bad_density_exits_with_code_2_and_writes_nothing() {
     let base = std::env::temp_dir().join(format!("feelgrasp-cli-density-{}", std::process::id()));
-    for bad in ["--density=-1", "--density=0", "--density=nan", "--density=heavy"] {
+    for bad in [
+        "--density=-1",
+        "--density=0",
+        "--density=nan",
+        "--density=heavy",
+    ] {
         let (code, _, err) = run(&["hand", "export-urdf", base.to_str().unwrap(), bad]);
         assert_eq!(code, 2, "{bad}: {err}");
         assert!(err.contains("density"), "{bad}: {err}");

@@ -24,7 +24,12 @@ fn hull(m: &TriMesh) -> Shape {
 }
 
 fn close(a: &Inertial, b: &Inertial, rel: f64) {
-    assert!((a.mass - b.mass).abs() <= rel * b.mass, "{} vs {}", a.mass, b.mass);
+    assert!(
+        (a.mass - b.mass).abs() <= rel * b.mass,
+        "{} vs {}",
+        a.mass,
+        b.mass
+    );
     let scale = a.inertia.norm();
     assert!(
         (a.center_of_mass - b.center_of_mass).norm() <= rel * 0.1,
@@ -151,7 +156,10 @@ fn boxes_cylinders_and_balls_match_the_textbook() {
 #[test]
 fn the_pamh_palm_is_the_half_disc_plate() {
     let pamh = Pamh::builtin();
-    let (rad, t) = (pamh.params.palm_radius, 2.0 * pamh.params.palm_half_thickness);
+    let (rad, t) = (
+        pamh.params.palm_radius,
+        2.0 * pamh.params.palm_half_thickness,
+    );
     let palm = hand_inertials(&pamh.model, ALUMINIUM_DENSITY)[0];
     // A half-disc plate: centroid 4R/(3 pi) from the diameter; about the
     // centroid, I_x = m (R^2/4 + t^2/12), I_y = m (R^2/4 + t^2/12 - d^2),
@@ -196,7 +204,10 @@ fn the_pamh_palm_is_the_half_disc_plate() {
         }
     }
     let got = ws.palm.count();
-    assert!(got <= inside && got + inside / 100 >= inside, "{got} vs {inside}");
+    assert!(
+        got <= inside && got + inside / 100 >= inside,
+        "{got} vs {inside}"
+    );
 }
 
 #[test]
@@ -221,7 +232,11 @@ fn links_without_geometry_are_massless_unless_they_move_alone() {
     let i = hand_inertials(&h, 1000.0);
     let idx = |n: &str| h.link_index(n).unwrap();
     assert_eq!(i[idx("palm")].mass, 0.0, "the root stays massless");
-    assert_eq!(i[idx("a")].mass, VIRTUAL_MASS, "moves, nothing welded to it");
+    assert_eq!(
+        i[idx("a")].mass,
+        VIRTUAL_MASS,
+        "moves, nothing welded to it"
+    );
     assert_eq!(i[idx("a")].inertia, Matrix3::identity() * VIRTUAL_INERTIA);
     assert_eq!(i[idx("b")].mass, 0.0, "moves with the ball welded to it");
     let ball = 1000.0 * 4.0 / 3.0 * PI * 1e-6;
@@ -248,7 +263,14 @@ fn the_inertials_are_written_and_read_back_by_urdf_rs() {
         let m = &i.inertia;
         assert_eq!(
             [t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz],
-            [m[(0, 0)], m[(0, 1)], m[(0, 2)], m[(1, 1)], m[(1, 2)], m[(2, 2)]],
+            [
+                m[(0, 0)],
+                m[(0, 1)],
+                m[(0, 2)],
+                m[(1, 1)],
+                m[(1, 2)],
+                m[(2, 2)]
+            ],
             "{}",
             l.name
         );

@@ -343,10 +343,20 @@ fn exported_stl_is_binary_and_reads_back_as_the_same_triangles() {
                 let p = stl.vertices[v];
                 let got = Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64);
                 // f32 coordinates: within half an ulp of 0.1 m.
-                assert!((got - corners[k]).norm() < 1e-8, "{name}: {got:?} {:?}", corners[k]);
+                assert!(
+                    (got - corners[k]).norm() < 1e-8,
+                    "{name}: {got:?} {:?}",
+                    corners[k]
+                );
             }
-            let n = (corners[1] - corners[0]).cross(&(corners[2] - corners[0])).normalize();
-            let got = Vector3::new(face.normal[0] as f64, face.normal[1] as f64, face.normal[2] as f64);
+            let n = (corners[1] - corners[0])
+                .cross(&(corners[2] - corners[0]))
+                .normalize();
+            let got = Vector3::new(
+                face.normal[0] as f64,
+                face.normal[1] as f64,
+                face.normal[2] as f64,
+            );
             assert!((got - n).norm() < 1e-6, "{name}: normal {got:?} vs {n:?}");
         }
     }

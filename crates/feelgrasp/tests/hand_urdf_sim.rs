@@ -101,9 +101,7 @@ fn simulate(tag: &str, hand: &HandModel, density: f64) -> (Value, Vec<f64>) {
 }
 
 fn num(r: &Value, key: &str) -> f64 {
-    r[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("no {key} in {r}"))
+    r[key].as_f64().unwrap_or_else(|| panic!("no {key} in {r}"))
 }
 
 /// The checks every exported hand passes.
@@ -157,7 +155,11 @@ fn exported_pamh_loads_in_pybullet_and_mujoco_with_its_masses() {
     let th = std::f64::consts::PI / n;
     let polygon = 0.5 * n * rad * rad * th.sin();
     let palm = ALUMINIUM_DENSITY * polygon * t;
-    assert!((masses[0] - palm).abs() < 1e-12 * palm, "{} vs {palm}", masses[0]);
+    assert!(
+        (masses[0] - palm).abs() < 1e-12 * palm,
+        "{} vs {palm}",
+        masses[0]
+    );
     let disc = ALUMINIUM_DENSITY * std::f64::consts::PI * rad * rad / 2.0 * t;
     assert!((masses[0] / disc - 1.0).abs() < 5e-4);
     // The digits: aluminium capsules of radius 7 mm and length L_j.

@@ -93,10 +93,7 @@ pub fn ball(r: f64) -> Moments {
 /// A box of half extents `h` about the origin: `∫x^2 = V h_x^2 / 3`, ...
 pub fn cuboid(h: &Vector3<f64>) -> Moments {
     let v = 8.0 * h.x * h.y * h.z;
-    Moments::centred(
-        v,
-        Matrix3::from_diagonal(&(h.component_mul(h) * (v / 3.0))),
-    )
+    Moments::centred(v, Matrix3::from_diagonal(&(h.component_mul(h) * (v / 3.0))))
 }
 
 /// A cylinder of radius `r` along z from `-h` to `h`:
@@ -105,7 +102,11 @@ pub fn cylinder(r: f64, h: f64) -> Moments {
     let v = std::f64::consts::PI * r * r * 2.0 * h;
     Moments::centred(
         v,
-        Matrix3::from_diagonal(&Vector3::new(v * r * r / 4.0, v * r * r / 4.0, v * h * h / 3.0)),
+        Matrix3::from_diagonal(&Vector3::new(
+            v * r * r / 4.0,
+            v * r * r / 4.0,
+            v * h * h / 3.0,
+        )),
     )
 }
 

@@ -195,8 +195,7 @@ pub fn link_meshes(hand: &HandModel) -> Vec<(String, Vec<u8>)> {
         .links
         .iter()
         .filter_map(|l| {
-            super::mesh::link_mesh(l)
-                .map(|m| (mesh_file_name(&l.name), m.to_binary_stl(&l.name)))
+            super::mesh::link_mesh(l).map(|m| (mesh_file_name(&l.name), m.to_binary_stl(&l.name)))
         })
         .collect();
     for l in &hand.links {

@@ -38,7 +38,9 @@ pub fn have(modules: &[&str]) -> bool {
 /// Runs `tests/SCRIPT` with `args` and returns its standard output; panics
 /// with both outputs when it fails.
 pub fn run(script: &str, args: &[&Path]) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join(script);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests")
+        .join(script);
     let out = Command::new(python())
         .arg(&path)
         .args(args)
