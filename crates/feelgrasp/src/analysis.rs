@@ -5,14 +5,20 @@ use nalgebra::{DMatrix, Vector3};
 use serde::Serialize;
 
 use crate::closure::{
-    compatible_twists, contrary_pairs, force_closure_socp, form_closure, mutually_contrary,
-    reciprocal_matrix, ClosureTest, Verdict,
+    classify_twist, compatible_twists, contrary_pairs, force_closure_socp, form_closure,
+    reciprocal_matrix, ClosureTest, TwistRelation, Verdict,
 };
 use crate::contact::ContactModel;
+use crate::error::QualityError;
 use crate::grasp::Grasp;
 use crate::linalg::rank;
-use crate::quality;
+use crate::quality::{self, Budget, Limits};
 use crate::screw::Screw;
+
+/// Most contacts for which the pairwise figures (`reciprocal`, a `k x k`
+/// matrix, and `contrary_pairs`, up to `k (k - 1) / 2` pairs) are listed:
+/// a million products, about 20 MB of JSON.
+pub const MAX_PAIRWISE_CONTACTS: usize = 1000;
 
 /// Which parts of the analysis to compute (all by default).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -41,6 +47,9 @@ pub struct AnalysisOptions {
     pub volume_l1: bool,
     /// Grasp-matrix singular values.
     pub sigma: bool,
+    /// Facet, work and time limits of the hull figures (epsilon L1 and
+    /// Linf, volume); the time limit holds for the whole analysis.
+    pub limits: Limits,
 }
 
 impl Default for AnalysisOptions {
@@ -57,6 +66,7 @@ impl Default for AnalysisOptions {
             epsilon_linf: true,
             volume_l1: true,
             sigma: true,
+            limits: Limits::default(),
         }
     }
 }
@@ -76,6 +86,7 @@ impl AnalysisOptions {
             epsilon_linf: false,
             volume_l1: false,
             sigma: false,
+            limits: Limits::default(),
         }
     }
 }
@@ -86,18 +97,33 @@ fn six(s: &Screw) -> [f64; 6] {
     [v[0], v[1], v[2], v[3], v[4], v[5]]
 }
 
+/// One contact as analysed: its unit inward normal and its own friction.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ContactReport {
+    /// Contact point.
+    pub point: [f64; 3],
+    /// Inward unit normal (normalised).
+    pub normal: [f64; 3],
+    /// Friction coefficient of this contact.
+    pub mu: f64,
+}
+
 /// The report of [`analyze`]; absent parts were not asked for. Screws are
-/// `[s; s0]` about the object-frame origin; twists are `[w; v]`.
+/// `[s; s0]` about the object-frame origin; twists are `[w; v]`. Its first
+/// keys echo the grasp with every default filled in, in the form of the
+/// input (`GraspSpec`), so they can be read back as the same grasp.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct GraspAnalysis {
-    /// Number of contacts.
-    pub contacts: usize,
-    /// Contact model name.
-    pub model: &'static str,
+    /// The contacts.
+    pub contacts: Vec<ContactReport>,
     /// Friction coefficient of the grasp.
     pub mu: f64,
     /// Cone edges.
     pub edges: usize,
+    /// Contact model name.
+    pub model: &'static str,
+    /// Torsional friction of soft fingers (0 for the other models).
+    pub torsion: f64,
     /// Reference point of moments.
     pub center: [f64; 3],
     /// Torque scale `L`.
@@ -106,12 +132,14 @@ pub struct GraspAnalysis {
     /// frictionless, the primitive wrenches otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rank: Option<usize>,
-    /// Pairwise reciprocal products `g(N_i, N_j)` of the contact line screws.
+    /// Pairwise reciprocal products `g(N_i, N_j)` of the contact line screws
+    /// (`null` beyond [`MAX_PAIRWISE_CONTACTS`]).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub reciprocal: Option<Vec<Vec<f64>>>,
-    /// Pairs `[i, j]` with `g(N_i, N_j) < 0`.
+    pub reciprocal: Option<Option<Vec<Vec<f64>>>>,
+    /// Pairs `[i, j]` with `g(N_i, N_j) < 0` (`null` beyond
+    /// [`MAX_PAIRWISE_CONTACTS`]).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub contrary_pairs: Option<Vec<[usize; 2]>>,
+    pub contrary_pairs: Option<Option<Vec<[usize; 2]>>>,
     /// Paper eq. (4): every pair contrary.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mutually_contrary: Option<bool>,
@@ -142,12 +170,21 @@ pub struct GraspAnalysis {
     /// Ferrari–Canny epsilon, L1 (`null` if it could not be computed).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub epsilon_l1: Option<Option<f64>>,
+    /// `[lower, upper]` of epsilon L1 when a limit stopped it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub epsilon_l1_bounds: Option<[f64; 2]>,
     /// Ferrari–Canny epsilon, Linf.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub epsilon_linf: Option<Option<f64>>,
+    /// `[lower, upper]` of epsilon Linf when a limit stopped it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub epsilon_linf_bounds: Option<[f64; 2]>,
     /// 6-volume of the L1 hull.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub volume_l1: Option<Option<f64>>,
+    /// `[lower, upper]` of the volume when a limit stopped it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub volume_l1_bounds: Option<[f64; 2]>,
     /// Smallest singular value of the grasp matrix.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sigma_min: Option<f64>,
@@ -157,19 +194,32 @@ pub struct GraspAnalysis {
     /// How the twist given in the options meets each contact (eqs. 2-3).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub twist_relations: Option<Vec<crate::closure::TwistRelation>>,
-    /// Why a figure is `null`.
+    /// Why a figure is `null`, each entry `name: reason`.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub errors: Vec<String>,
 }
 
 /// Analyses `grasp`, computing the parts `options` selects.
 pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
+    let budget = Budget::start(options.limits);
     let c: Vector3<f64> = grasp.center;
     let mut out = GraspAnalysis {
-        contacts: grasp.contacts.len(),
-        model: grasp.model.name(),
+        contacts: grasp
+            .contacts
+            .iter()
+            .map(|k| ContactReport {
+                point: k.point.into(),
+                normal: k.normal.into(),
+                mu: k.mu,
+            })
+            .collect(),
         mu: grasp.mu,
         edges: grasp.edges,
+        model: grasp.model.name(),
+        torsion: match grasp.model {
+            ContactModel::Soft { torsion } => torsion,
+            _ => 0.0,
+        },
         center: [c.x, c.y, c.z],
         torque_scale: grasp.torque_scale,
         ..GraspAnalysis::default()
@@ -189,15 +239,7 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
     }
     if options.screw {
         let screws = grasp.line_screws();
-        let m = reciprocal_matrix(&screws);
-        out.reciprocal = Some(m.row_iter().map(|r| r.iter().copied().collect()).collect());
-        out.contrary_pairs = Some(
-            contrary_pairs(&screws)
-                .iter()
-                .map(|&(i, j)| [i, j])
-                .collect(),
-        );
-        out.mutually_contrary = Some(mutually_contrary(&screws));
+        pairwise(&screws, &mut out);
         match compatible_twists(&screws) {
             Ok(cone) => {
                 out.equilibrium = Some(cone.equilibrium);
@@ -217,16 +259,12 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
     if options.form_closure {
         out.form_closure = form.map(|f| f.verdict);
     }
-    let eps = (options.epsilon_l1 || options.force_closure).then(|| prepared.epsilon_l1());
+    let eps =
+        (options.epsilon_l1 || options.force_closure).then(|| prepared.epsilon_l1_within(&budget));
     if options.epsilon_l1 {
-        out.epsilon_l1 = Some(match &eps {
-            Some(Ok(e)) => Some(*e),
-            Some(Err(err)) => {
-                out.errors.push(format!("epsilon_l1: {err}"));
-                None
-            }
-            None => None,
-        });
+        if let Some(eps) = &eps {
+            (out.epsilon_l1, out.epsilon_l1_bounds) = figure("epsilon_l1", eps, &mut out.errors);
+        }
     }
     if options.force_closure {
         out.force_closure = Some(if frictionless {
@@ -234,6 +272,9 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
         } else {
             match &eps {
                 Some(Ok(e)) => (*e > 0.0).into(),
+                // Bounds decide when they keep away from zero.
+                // A positive lower bound proves closure.
+                Some(Err(QualityError::Stopped { lower, .. })) if *lower > 0.0 => Verdict::Yes,
                 _ => Verdict::Unknown,
             }
         });
@@ -249,23 +290,12 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
         ));
     }
     if options.epsilon_linf {
-        out.epsilon_linf = Some(
-            quality::epsilon_linf(grasp)
-                .map_err(|e| {
-                    out.errors.push(format!("epsilon_linf: {e}"));
-                })
-                .ok(),
-        );
+        let eps = quality::epsilon_linf_within(grasp, &budget);
+        (out.epsilon_linf, out.epsilon_linf_bounds) = figure("epsilon_linf", &eps, &mut out.errors);
     }
     if options.volume_l1 {
-        out.volume_l1 = Some(
-            prepared
-                .volume_l1()
-                .map_err(|e| {
-                    out.errors.push(format!("volume_l1: {e}"));
-                })
-                .ok(),
-        );
+        let volume = prepared.volume_l1_within(&budget);
+        (out.volume_l1, out.volume_l1_bounds) = figure("volume_l1", &volume, &mut out.errors);
     }
     if options.sigma {
         let s = quality::grasp_singular_values(grasp);
@@ -273,6 +303,62 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
         out.singular_values = Some(s);
     }
     out
+}
+
+/// A hull figure for the report: its value, or `null` with an entry in
+/// `errors` naming it (and, when a limit stopped it, its bounds).
+fn figure(
+    name: &str,
+    result: &Result<f64, QualityError>,
+    errors: &mut Vec<String>,
+) -> (Option<Option<f64>>, Option<[f64; 2]>) {
+    match result {
+        Ok(v) => (Some(Some(*v)), None),
+        Err(e) => {
+            errors.push(format!("{name}: {e}"));
+            let bounds = match e {
+                QualityError::Stopped { lower, upper, .. } => Some([*lower, *upper]),
+                _ => None,
+            };
+            (Some(None), bounds)
+        }
+    }
+}
+
+/// The pairwise screw figures: the reciprocal products and contrary pairs
+/// up to [`MAX_PAIRWISE_CONTACTS`] contacts (beyond, `null` with an entry in
+/// `errors`), and eq. (4) for any number, without listing the pairs.
+fn pairwise(screws: &[Screw], out: &mut GraspAnalysis) {
+    let k = screws.len();
+    if k <= MAX_PAIRWISE_CONTACTS {
+        let m = reciprocal_matrix(screws);
+        out.reciprocal = Some(Some(
+            m.row_iter().map(|r| r.iter().copied().collect()).collect(),
+        ));
+        let pairs: Vec<[usize; 2]> = contrary_pairs(screws)
+            .iter()
+            .map(|&(i, j)| [i, j])
+            .collect();
+        out.mutually_contrary = Some(k >= 2 && pairs.len() == k * (k - 1) / 2);
+        out.contrary_pairs = Some(Some(pairs));
+    } else {
+        let too_many = QualityError::TooLarge {
+            what: "contacts for the pairwise products",
+            count: k,
+            limit: MAX_PAIRWISE_CONTACTS,
+        };
+        out.errors.push(format!("reciprocal: {too_many}"));
+        out.errors.push(format!("contrary_pairs: {too_many}"));
+        out.reciprocal = Some(None);
+        out.contrary_pairs = Some(None);
+        // Contrary is `g < 0` beyond the same tolerance either way round,
+        // so screw i against the later ones decides each pair once.
+        out.mutually_contrary = Some((0..k).all(|i| {
+            classify_twist(&screws[i + 1..], &screws[i])
+                .iter()
+                .all(|r| *r == TwistRelation::Contrary)
+        }));
+    }
 }
 
 fn form_closure_rank(grasp: &Grasp) -> usize {

@@ -80,4 +80,15 @@ pub enum QualityError {
         /// The limit.
         limit: usize,
     },
+    /// A facet, work or time limit stopped the exact method before it
+    /// finished; the true value lies in `[lower, upper]`.
+    #[error("stopped at {limit}; the value lies in [{lower}, {upper}]")]
+    Stopped {
+        /// The limit reached.
+        limit: crate::quality::Limit,
+        /// A proven lower bound of the value.
+        lower: f64,
+        /// A proven upper bound of the value.
+        upper: f64,
+    },
 }

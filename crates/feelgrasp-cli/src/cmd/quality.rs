@@ -34,8 +34,45 @@ pub struct QualityArgs {
     pub metrics: Option<Vec<String>>,
     /// Classify this twist `wx,wy,wz,vx,vy,vz` (about the object-frame
     /// origin) against every contact: repelling, reciprocal or contrary.
-    #[arg(long, value_name = "W;V", allow_hyphen_values = true)]
+    #[arg(long, value_name = "wx,wy,wz,vx,vy,vz", allow_hyphen_values = true)]
     pub twist: Option<String>,
+    /// Stop the hull figures (epsilon_l1, epsilon_linf, volume_l1) after
+    /// this many seconds of the analysis (of each grasp with --jsonl); a
+    /// stopped figure is null, with its bounds and an entry in `errors`.
+    /// Default: no time limit (the facet and work limits still hold).
+    #[arg(long, value_name = "SECONDS")]
+    pub time_limit: Option<String>,
+}
+
+fn parse_time_limit(text: &str) -> anyhow::Result<std::time::Duration> {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .and_then(|s| std::time::Duration::try_from_secs_f64(s).ok())
+        .ok_or_else(|| {
+            bad_input(format!(
+                "--time-limit: expected a number of seconds >= 0, got {text:?}"
+            ))
+        })
+}
+
+/// `--example list`: the names and what each is, as a table or JSON.
+fn list_examples(json: bool) -> anyhow::Result<()> {
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    if json {
+        let list: Vec<serde_json::Value> = feelgrasp::examples::EXAMPLES
+            .iter()
+            .map(|(name, what)| serde_json::json!({"name": name, "description": what}))
+            .collect();
+        serde_json::to_writer_pretty(&mut out, &list)?;
+        writeln!(out)?;
+    } else {
+        for (n, what) in feelgrasp::examples::EXAMPLES {
+            writeln!(out, "{n:26} {what}")?;
+        }
+    }
+    out.flush().context("cannot write to standard output")
 }
 
 fn parse_twist(text: &str) -> anyhow::Result<feelgrasp::screw::Screw> {
@@ -93,14 +130,12 @@ pub fn run(args: QualityArgs) -> anyhow::Result<()> {
     if let Some(t) = &args.twist {
         opts.twist = Some(parse_twist(t)?);
     }
+    if let Some(t) = &args.time_limit {
+        opts.limits.time_limit = Some(parse_time_limit(t)?);
+    }
     if let Some(name) = &args.example {
         if name == "list" {
-            let stdout = std::io::stdout();
-            let mut out = stdout.lock();
-            for (n, what) in feelgrasp::examples::EXAMPLES {
-                writeln!(out, "{n:26} {what}")?;
-            }
-            return Ok(());
+            return list_examples(args.json);
         }
         let spec = feelgrasp::examples::example(name).ok_or_else(|| {
             let names: Vec<&str> = feelgrasp::examples::EXAMPLES.iter().map(|e| e.0).collect();

@@ -14,11 +14,12 @@ fn verdict(v: Option<Verdict>) -> &'static str {
     }
 }
 
-fn number(v: Option<Option<f64>>) -> String {
-    match v {
-        Some(Some(x)) => format!("{x:.6}"),
-        Some(None) => "not computed (see errors)".into(),
-        None => "-".into(),
+fn number(v: Option<Option<f64>>, bounds: Option<[f64; 2]>) -> String {
+    match (v, bounds) {
+        (Some(Some(x)), _) => format!("{x:.6}"),
+        (Some(None), Some([lo, hi])) => format!("between {lo:.6} and {hi:.6} (stopped, see notes)"),
+        (Some(None), None) => "not computed (see notes)".into(),
+        (None, _) => "-".into(),
     }
 }
 
@@ -28,13 +29,23 @@ pub fn print_table(out: &mut impl Write, r: &GraspAnalysis, title: &str) -> std:
     writeln!(
         out,
         "  {} contacts, {} fingers, mu {}, {} cone edges, centre ({}, {}, {}), L {}",
-        r.contacts, r.model, r.mu, r.edges, r.center[0], r.center[1], r.center[2], r.torque_scale
+        r.contacts.len(),
+        r.model,
+        r.mu,
+        r.edges,
+        r.center[0],
+        r.center[1],
+        r.center[2],
+        r.torque_scale
     )?;
     writeln!(
         out,
         "screw analysis (frictionless line screws, paper eqs. 1-4)"
     )?;
-    if let Some(pairs) = &r.contrary_pairs {
+    if let Some(None) = &r.contrary_pairs {
+        writeln!(out, "  contrary pairs          too many contacts to list")?;
+    }
+    if let Some(Some(pairs)) = &r.contrary_pairs {
         let list: Vec<String> = pairs
             .iter()
             .map(|p| format!("{}-{}", p[0] + 1, p[1] + 1))
@@ -92,9 +103,12 @@ pub fn print_table(out: &mut impl Write, r: &GraspAnalysis, title: &str) -> std:
         writeln!(out, "  contact plane           {}", contact_plane(plane))?;
     }
     writeln!(out, "quality")?;
-    writeln!(out, "  epsilon L1              {}", number(r.epsilon_l1))?;
-    writeln!(out, "  epsilon Linf            {}", number(r.epsilon_linf))?;
-    writeln!(out, "  volume L1               {}", number(r.volume_l1))?;
+    let eps_l1 = number(r.epsilon_l1, r.epsilon_l1_bounds);
+    let eps_linf = number(r.epsilon_linf, r.epsilon_linf_bounds);
+    writeln!(out, "  epsilon L1              {eps_l1}")?;
+    writeln!(out, "  epsilon Linf            {eps_linf}")?;
+    let volume = number(r.volume_l1, r.volume_l1_bounds);
+    writeln!(out, "  volume L1               {volume}")?;
     if let Some(s) = r.sigma_min {
         writeln!(out, "  sigma_min(G)            {s:.6}")?;
     }

@@ -63,8 +63,14 @@ thread_local! {
     static WORKSPACE: std::cell::Cell<Option<Workspace>> = const { std::cell::Cell::new(None) };
 }
 
+/// Buffers longer than this are freed, not kept for the next hull.
+const KEEP_FACETS: usize = 1 << 16;
+
 impl Drop for Hull {
     fn drop(&mut self) {
+        if self.facets.capacity() > KEEP_FACETS {
+            return;
+        }
         let mut work = std::mem::take(&mut self.work);
         work.verts = std::mem::take(&mut self.verts);
         work.facets = std::mem::take(&mut self.facets);
@@ -322,11 +328,6 @@ impl Hull {
         self.facets[f].normal = n;
         self.facets[f].offset = d;
         Ok(())
-    }
-
-    /// The facets still on the polytope.
-    pub fn live_facets(&self) -> impl Iterator<Item = &Facet> {
-        self.facets.iter().filter(|f| f.alive)
     }
 
     /// An interior point of every polytope this hull has been.

@@ -8,6 +8,8 @@
 //!   nearest facet first (EPA) or fully (volume);
 //! - [`simplex`]: starting simplices and the plane algebra of facets.
 //! - [`support`]: support maps of the L1 set and of the Linf Minkowski sum.
+//! - [`limits`]: the facet, work and time limits that bound every figure;
+//!   the `_within` forms take a [`Budget`], the others the default limits.
 //!
 //! Epsilon L1 is the distance from the origin to the boundary of the convex
 //! hull of all primitive wrenches (each with normal force 1): the largest
@@ -19,19 +21,19 @@
 mod epa;
 pub mod hull;
 pub mod inside;
+pub mod limits;
 pub mod simplex;
 pub mod support;
-
-use nalgebra::Matrix6;
 
 use crate::closure::{three_contact_closure, three_contact_refutes, ThreeContact};
 use crate::contact::ContactModel;
 use crate::error::QualityError;
 use crate::grasp::Grasp;
 use crate::linalg::singular_values;
-use epa::{distance_to_boundary, full_hull};
+use epa::distance_to_boundary;
 use hull::Hull;
 use inside::{origin_inside, Inside};
+pub use limits::{Budget, Limit, Limits};
 use simplex::{spanning_simplex, Simplex};
 use support::{MinkowskiOfHulls, PointHull, Support, V6};
 
@@ -41,7 +43,11 @@ pub const EPSILON_ZERO: f64 = 1e-10;
 
 /// Signed distance from the origin to the boundary of `set`, seeded with a
 /// simplex known to hold the origin (when the inside test found one).
-fn signed_distance<S: Support>(set: &S, seed: Option<&Simplex>) -> Result<f64, QualityError> {
+fn signed_distance<S: Support>(
+    set: &S,
+    seed: Option<&Simplex>,
+    budget: &Budget,
+) -> Result<f64, QualityError> {
     let radius = set.radius();
     let spanning;
     let simplex = match seed {
@@ -54,13 +60,23 @@ fn signed_distance<S: Support>(set: &S, seed: Option<&Simplex>) -> Result<f64, Q
             None => return Ok(0.0), // lower-dimensional: no interior at all
         },
     };
+    let zero = EPSILON_ZERO * radius.max(1.0);
     let hull = Hull::simplex(simplex, radius);
-    let d = distance_to_boundary(set, hull)?;
-    Ok(if d > EPSILON_ZERO * radius.max(1.0) {
-        d
-    } else {
-        0.0
-    })
+    match distance_to_boundary(set, hull, budget) {
+        Ok(d) => Ok(if d > zero { d } else { 0.0 }),
+        // Bounds within the zero margin: zero is the answer.
+        Err(QualityError::Stopped { upper, .. }) if upper <= zero => Ok(0.0),
+        Err(QualityError::Stopped {
+            limit,
+            lower,
+            upper,
+        }) => Err(QualityError::Stopped {
+            limit,
+            lower: if lower > zero { lower } else { 0.0 },
+            upper,
+        }),
+        Err(e) => Err(e),
+    }
 }
 
 /// Epsilon L1 of a set of wrenches (see the module docs).
@@ -68,6 +84,12 @@ fn signed_distance<S: Support>(set: &S, seed: Option<&Simplex>) -> Result<f64, Q
 // fifth slower on force-closed grasps (criterion, this machine).
 #[inline(never)]
 pub fn epsilon_l1_of(points: &[V6]) -> Result<f64, QualityError> {
+    epsilon_l1_within(points, &Budget::default())
+}
+
+/// [`epsilon_l1_of`] within `budget`: stopped, [`QualityError::Stopped`]
+/// with bounds of epsilon.
+pub fn epsilon_l1_within(points: &[V6], budget: &Budget) -> Result<f64, QualityError> {
     if points.iter().any(|p| !p.iter().all(|x| x.is_finite())) {
         return Err(QualityError::Degenerate {
             what: "a wrench with a non-finite coordinate",
@@ -76,8 +98,8 @@ pub fn epsilon_l1_of(points: &[V6]) -> Result<f64, QualityError> {
     let set = PointHull { points };
     match origin_inside(points) {
         Inside::Outside => Ok(0.0),
-        Inside::Interior(s) => signed_distance(&set, Some(&s)),
-        Inside::Undecided => signed_distance(&set, None),
+        Inside::Interior(s) => signed_distance(&set, Some(&s), budget),
+        Inside::Undecided => signed_distance(&set, None, budget),
     }
 }
 
@@ -87,7 +109,9 @@ pub fn origin_strictly_inside(points: &[V6]) -> Result<bool, QualityError> {
     match origin_inside(points) {
         Inside::Outside => Ok(false),
         Inside::Interior(_) => Ok(true),
-        Inside::Undecided => Ok(signed_distance(&PointHull { points }, None)? > 0.0),
+        Inside::Undecided => {
+            Ok(signed_distance(&PointHull { points }, None, &Budget::default())? > 0.0)
+        }
     }
 }
 
@@ -125,16 +149,16 @@ pub fn force_closure(grasp: &Grasp) -> Result<bool, QualityError> {
 /// Epsilon L1 of a grasp from its primitive wrenches `points`: zero at once
 /// when the plane of three hard fingers refutes closure
 /// ([`three_contact_refutes`]), else the exact method on the wrenches.
-fn grasp_epsilon_l1(grasp: &Grasp, points: &[V6]) -> Result<f64, QualityError> {
+fn grasp_epsilon_l1(grasp: &Grasp, points: &[V6], budget: &Budget) -> Result<f64, QualityError> {
     if three_hard_fingers(grasp) && three_contact_refutes(&grasp.contacts, grasp.edges) {
         return Ok(0.0);
     }
-    epsilon_l1_of(points)
+    epsilon_l1_within(points, budget)
 }
 
 /// The Ferrari–Canny epsilon, L1 form.
 pub fn epsilon_l1(grasp: &Grasp) -> Result<f64, QualityError> {
-    grasp_epsilon_l1(grasp, &grasp.all_primitive_wrenches())
+    grasp_epsilon_l1(grasp, &grasp.all_primitive_wrenches(), &Budget::default())
 }
 
 /// A grasp with its primitive wrenches, built once for several measures.
@@ -173,18 +197,34 @@ impl<'g> GraspWrenches<'g> {
     /// [`epsilon_l1`] of the grasp: zero at once when the contact-plane
     /// test refutes closure, else the exact method on the wrenches.
     pub fn epsilon_l1(&self) -> Result<f64, QualityError> {
-        grasp_epsilon_l1(self.grasp, &self.points)
+        self.epsilon_l1_within(&Budget::default())
+    }
+
+    /// [`GraspWrenches::epsilon_l1`] within `budget`.
+    pub fn epsilon_l1_within(&self, budget: &Budget) -> Result<f64, QualityError> {
+        grasp_epsilon_l1(self.grasp, &self.points, budget)
     }
 
     /// [`volume_l1`] of the grasp.
     pub fn volume_l1(&self) -> Result<f64, QualityError> {
-        volume_of(&self.points)
+        volume_within(&self.points, &Budget::default())
+    }
+
+    /// [`GraspWrenches::volume_l1`] within `budget`.
+    pub fn volume_l1_within(&self, budget: &Budget) -> Result<f64, QualityError> {
+        volume_within(&self.points, budget)
     }
 }
 
 /// The Ferrari–Canny epsilon, Linf form: distance from the origin to the
 /// boundary of the Minkowski sum of the per-contact hulls of `{0} ∪ W_i`.
 pub fn epsilon_linf(grasp: &Grasp) -> Result<f64, QualityError> {
+    epsilon_linf_within(grasp, &Budget::default())
+}
+
+/// [`epsilon_linf`] within `budget`: stopped, [`QualityError::Stopped`]
+/// with bounds of epsilon.
+pub fn epsilon_linf_within(grasp: &Grasp, budget: &Budget) -> Result<f64, QualityError> {
     let groups = grasp.primitive_wrenches();
     let all: Vec<V6> = groups.iter().flatten().copied().collect();
     let set = MinkowskiOfHulls { groups: &groups };
@@ -193,8 +233,8 @@ pub fn epsilon_linf(grasp: &Grasp) -> Result<f64, QualityError> {
     // wrench is a point of the sum, so the L1 simplex seeds it.
     match origin_inside(&all) {
         Inside::Outside => Ok(0.0),
-        Inside::Interior(s) => signed_distance(&set, Some(&s)),
-        Inside::Undecided => signed_distance(&set, None),
+        Inside::Interior(s) => signed_distance(&set, Some(&s), budget),
+        Inside::Undecided => signed_distance(&set, None, budget),
     }
 }
 
@@ -205,6 +245,12 @@ pub fn volume_l1(grasp: &Grasp) -> Result<f64, QualityError> {
 
 /// The 6-volume of the convex hull of `points`.
 pub fn volume_of(points: &[V6]) -> Result<f64, QualityError> {
+    volume_within(points, &Budget::default())
+}
+
+/// [`volume_of`] within `budget`: stopped, [`QualityError::Stopped`] with
+/// bounds of the volume (docs/quality.md, "Limits").
+pub fn volume_within(points: &[V6], budget: &Budget) -> Result<f64, QualityError> {
     if points.iter().any(|p| !p.iter().all(|x| x.is_finite())) {
         return Err(QualityError::Degenerate {
             what: "a wrench with a non-finite coordinate",
@@ -214,14 +260,7 @@ pub fn volume_of(points: &[V6]) -> Result<f64, QualityError> {
     let Some(simplex) = spanning_simplex(&set) else {
         return Ok(0.0);
     };
-    let hull = full_hull(&set, Hull::simplex(&simplex, set.radius()))?;
-    let c = *hull.interior();
-    let mut volume = 0.0;
-    for f in hull.live_facets() {
-        let m = Matrix6::from_fn(|r, k| hull.verts[f.v[k] as usize][r] - c[r]);
-        volume += m.determinant().abs();
-    }
-    Ok(volume / 720.0)
+    epa::volume(&set, Hull::simplex(&simplex, set.radius()), budget)
 }
 
 /// Singular values of the grasp matrix, largest first (six of them, zeros

@@ -16,6 +16,8 @@ pub trait Support {
     fn support(&self, d: &V6) -> (V6, f64);
     /// An upper bound of the norm of the set's points (for tolerances).
     fn radius(&self) -> f64;
+    /// The points one support query scans (its cost, for the work limit).
+    fn size(&self) -> usize;
 }
 
 /// The convex hull of a finite point set.
@@ -43,6 +45,10 @@ impl Support for PointHull<'_> {
 
     fn radius(&self) -> f64 {
         self.points.iter().map(|p| p.norm()).fold(0.0, f64::max)
+    }
+
+    fn size(&self) -> usize {
+        self.points.len()
     }
 }
 
@@ -80,5 +86,9 @@ impl Support for MinkowskiOfHulls<'_> {
             .iter()
             .map(|g| g.iter().map(|p| p.norm()).fold(0.0, f64::max))
             .sum()
+    }
+
+    fn size(&self) -> usize {
+        self.groups.iter().map(Vec::len).sum()
     }
 }
