@@ -274,3 +274,122 @@ fn three_hard_fingers_get_the_contact_plane_explanation() {
     );
     assert!(json(&o).get("contact_plane").is_none());
 }
+
+#[test]
+fn json_echoes_the_grasp_with_defaults_filled_in() {
+    let input = r#"{"contacts":[{"point":[1,0,0],"normal":[-3,0,0]},{"point":[-1,0,0],"normal":[1,0,0],"mu":0.2},{"point":[0,1,0],"normal":[0,-1,0]}]}"#;
+    let o = run(&["quality", "-", "--json"], Some(input));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    let contacts = v["contacts"].as_array().expect("contacts is the list");
+    assert_eq!(contacts.len(), 3);
+    assert_eq!(contacts[0]["point"], serde_json::json!([1.0, 0.0, 0.0]));
+    assert_eq!(contacts[0]["normal"], serde_json::json!([-1.0, 0.0, 0.0]));
+    assert_eq!(contacts[0]["mu"], 0.5);
+    assert_eq!(contacts[1]["mu"], 0.2);
+    assert_eq!(v["mu"], 0.5);
+    assert_eq!(v["edges"], 8);
+    assert_eq!(v["model"], "hard");
+    assert_eq!(v["torsion"], 0.0);
+    // The echo, read back as the input, gives the same analysis.
+    let mut echo = serde_json::Map::new();
+    for key in [
+        "contacts",
+        "mu",
+        "edges",
+        "model",
+        "torsion",
+        "center",
+        "torque_scale",
+    ] {
+        echo.insert(key.into(), v[key].clone());
+    }
+    let again = run(
+        &["quality", "-", "--json"],
+        Some(&serde_json::Value::from(echo).to_string()),
+    );
+    assert!(again.status.success(), "{}", stderr(&again));
+    assert_eq!(json(&again), v);
+}
+
+#[test]
+fn the_twist_value_reads_as_six_numbers() {
+    let o = run(&["quality", "--help"], None);
+    let help = String::from_utf8_lossy(&o.stdout);
+    assert!(help.contains("--twist <wx,wy,wz,vx,vy,vz>"), "{help}");
+    assert!(!help.contains("W;V"), "{help}");
+}
+
+#[test]
+fn example_list_json_is_json() {
+    let o = run(&["quality", "--example", "list", "--json"], None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    let list = v.as_array().expect("a list");
+    assert_eq!(list.len(), feelgrasp::examples::EXAMPLES.len());
+    assert_eq!(list[0]["name"], "sphere-120");
+    assert!(list[0]["description"].as_str().unwrap().contains("sphere"));
+    // Without --json, still the table.
+    let o = run(&["quality", "--example", "list"], None);
+    assert!(String::from_utf8_lossy(&o.stdout).starts_with("sphere-120 "));
+}
+
+#[test]
+fn a_zero_time_limit_nulls_the_hull_figures_and_exits_0() {
+    let o = run(
+        &[
+            "quality",
+            "--example",
+            "cube-twelve",
+            "--json",
+            "--time-limit",
+            "0",
+        ],
+        None,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    for name in ["epsilon_l1", "epsilon_linf", "volume_l1"] {
+        assert!(v[name].is_null(), "{name}: {}", v[name]);
+        let bounds = v[format!("{name}_bounds")].as_array().unwrap().clone();
+        assert!(bounds[0].as_f64().unwrap() <= bounds[1].as_f64().unwrap());
+        let errors = v["errors"].as_array().unwrap();
+        assert!(
+            errors.iter().any(|e| {
+                let e = e.as_str().unwrap();
+                e.starts_with(&format!("{name}: ")) && e.contains("time limit of 0 s")
+            }),
+            "{errors:?}"
+        );
+    }
+    // The rest of the report is there.
+    assert_eq!(v["form_closure"], true);
+    assert!(v["sigma_min"].as_f64().is_some());
+    // The cube's epsilon L1 is 1 / (2 sqrt 3) (docs/quality.md): bracketed.
+    let eps = 1.0 / (2.0 * 3f64.sqrt());
+    let b = &v["epsilon_l1_bounds"];
+    assert!(b[0].as_f64().unwrap() <= eps + 1e-9 && eps <= b[1].as_f64().unwrap() + 1e-9);
+    // The table says so too.
+    let o = run(
+        &["quality", "--example", "cube-twelve", "--time-limit", "0"],
+        None,
+    );
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("epsilon L1              between"), "{text}");
+    assert!(
+        text.contains("note: volume_l1: stopped at the time limit of 0 s"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_bad_time_limit_exits_2() {
+    for bad in ["-1", "soon", "nan"] {
+        let o = run(
+            &["quality", "--example", "sphere-120", "--time-limit", bad],
+            None,
+        );
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--time-limit"), "{}", stderr(&o));
+    }
+}

@@ -40,7 +40,7 @@ pub struct QualityArgs {
     /// this many seconds of the analysis (of each grasp with --jsonl); a
     /// stopped figure is null, with its bounds and an entry in `errors`.
     /// Default: no time limit (the facet and work limits still hold).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub time_limit: Option<String>,
 }
 

@@ -136,8 +136,9 @@ fn nearest_first<S: Support>(
 ) -> Result<f64, QualityError> {
     let cost = set.size() as u64;
     let mut work = 0u64;
-    // The smallest support value met: an upper bound of the distance.
-    let mut upper = f64::INFINITY;
+    // The smallest support value met: an upper bound of the distance (the
+    // set's radius before any).
+    let mut upper = set.radius();
     while let Some(f) = frontier.nearest(hull) {
         let offset = hull.facets[f].offset;
         budget.check(hull.facets.len(), work, || {
@@ -192,7 +193,8 @@ struct Cone {
 ///
 /// Stopped by `budget`, it returns [`QualityError::Stopped`] with the sum of
 /// the inner volumes (the polytope's: a lower bound) and of the outer ones
-/// (an upper bound).
+/// (an upper bound, at most the volume `pi^3 R^6 / 6` of the ball of the
+/// set's radius `R`).
 pub(crate) fn volume<S: Support>(
     set: &S,
     mut hull: Hull,
@@ -213,7 +215,11 @@ pub(crate) fn volume<S: Support>(
         if !hull.facets[f].alive {
             continue;
         }
-        budget.check(hull.facets.len(), work, || bounds(&hull, &cones))?;
+        budget.check(hull.facets.len(), work, || {
+            let (lower, upper) = bounds(&hull, &cones);
+            let ball = std::f64::consts::PI.powi(3) / 6.0 * set.radius().powi(6);
+            (lower, upper.min(ball))
+        })?;
         let (q, h) = set.support(&hull.facets[f].normal);
         work += cost;
         if h > hull.facets[f].offset + hull.tol {
