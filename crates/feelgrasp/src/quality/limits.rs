@@ -24,8 +24,8 @@ use crate::error::QualityError;
 
 /// Default most facets a hull may create: about 150 MB at most.
 pub const DEFAULT_MAX_FACETS: usize = 1_000_000;
-/// Default most support evaluations per figure: about one to two seconds.
-pub const DEFAULT_MAX_WORK: u64 = 1_000_000_000;
+/// Default most support evaluations per figure: about a second.
+pub const DEFAULT_MAX_WORK: u64 = 400_000_000;
 
 /// What the caller allows one figure (the time limit: the whole analysis).
 #[derive(Clone, Copy, Debug, PartialEq)]
