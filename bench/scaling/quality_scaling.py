@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
 """Cost of `feelgrasp quality` figures against the number of contacts.
 
-Contacts uniform on the unit sphere (seeded), inward normals to the centre,
-hard fingers, mu 0.5, 8 cone edges. Each figure is run alone (--metrics) in
+Contacts uniform on the unit sphere (seeded), inward normals to the centre
+(or, with --tilt T, `-p + T u` for `u` a random unit vector: lines that miss
+the centre, so the line screws reach rank 6), hard fingers, mu 0.5, 8 cone
+edges. Each figure is run alone (--metrics) in
 its own process; the table gives the process's CPU time (user + system),
 its peak memory (max RSS) and what the figure came out as: its value, or
 the bounds and the limit that stopped it (docs/quality.md, "Limits").
 
     cargo build --release -p feelgrasp-cli
     python3 bench/scaling/quality_scaling.py [--sizes 10,30,100,...] [--bin PATH]
+    python3 bench/scaling/quality_scaling.py --sizes 20,31,32 --tilt 0.5 --figures screw
 
 Standard library only.
 """
@@ -24,16 +27,23 @@ import tempfile
 FIGURES = ["epsilon_l1", "epsilon_linf", "volume_l1", "screw"]
 
 
-def sphere_grasp(k, seed):
-    rng = random.Random(seed)
-    contacts = []
-    while len(contacts) < k:
+def unit(rng):
+    while True:
         v = [rng.gauss(0.0, 1.0) for _ in range(3)]
         r = math.sqrt(sum(x * x for x in v))
-        if r < 1e-9:
-            continue
-        p = [x / r for x in v]
-        contacts.append({"point": p, "normal": [-x for x in p]})
+        if r > 1e-9:
+            return [x / r for x in v]
+
+
+def sphere_grasp(k, seed, tilt):
+    rng = random.Random(seed)
+    contacts = []
+    for _ in range(k):
+        p = unit(rng)
+        normal = [-x for x in p]
+        if tilt:
+            normal = [n + tilt * u for n, u in zip(normal, unit(rng))]
+        contacts.append({"point": p, "normal": normal})
     return {"contacts": contacts, "mu": 0.5, "edges": 8}
 
 
@@ -84,6 +94,8 @@ def main():
     ap.add_argument("--sizes", default="10,30,50,100,200,500,1000,5000")
     ap.add_argument("--bin", default="target/release/feelgrasp")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--tilt", type=float, default=0.0)
+    ap.add_argument("--figures", default=",".join(FIGURES))
     args = ap.parse_args()
     print("| contacts | figure | CPU s | peak MB | result |")
     print("| ---: | --- | ---: | ---: | --- |")
@@ -91,8 +103,8 @@ def main():
         for k in (int(s) for s in args.sizes.split(",")):
             path = os.path.join(tmp, f"sphere{k}.json")
             with open(path, "w") as f:
-                json.dump(sphere_grasp(k, args.seed), f)
-            for metric in FIGURES:
+                json.dump(sphere_grasp(k, args.seed, args.tilt), f)
+            for metric in args.figures.split(","):
                 cpu, mb, report = run(args.bin, path, metric)
                 print(f"| {k} | `{metric}` | {cpu:.2f} | {mb:.0f} | {outcome(report, metric)} |",
                       flush=True)
