@@ -1,6 +1,6 @@
 //! Two ways to grow a [`Hull`]: nearest facet first, for the distance from
 //! the origin to the boundary (the expanding polytope of GJK/EPA), and every
-//! facet, largest possible gain first, for the volume. Both stop at the
+//! facet, the deepest point first, for the volume. Both stop at the
 //! limits of a [`Budget`] with the bounds they have proven.
 
 use std::cmp::{Ordering, Reverse};
@@ -176,25 +176,13 @@ fn nearest_first<S: Support>(
     })
 }
 
-/// What the volume method knows of one facet `f` of the polytope, seen from
-/// the interior point `c`: the cone over it from `c` holds the simplex
-/// `conv(c, f)` (its `inner` volume), and the part of the set in that cone
-/// lies in the simplex scaled about `c` until its base reaches the support
-/// plane `n . x = h(n)` (its `outer` volume, `inner * s^6` with
-/// `s = (h - n . c) / (d - n . c)`). The cones of all facets tile `R^6`.
-struct Cone {
-    inner: f64,
-    outer: f64,
-}
-
 /// The 6-volume of the set's convex hull, growing `hull` until no facet has
-/// a point of the set beyond it, the facet with the largest gap
-/// `outer - inner` first.
+/// a point of the set beyond it, the facet whose farthest point lies
+/// farthest beyond it (relative to its distance from the interior point)
+/// first.
 ///
-/// Stopped by `budget`, it returns [`QualityError::Stopped`] with the sum of
-/// the inner volumes (the polytope's: a lower bound) and of the outer ones
-/// (an upper bound, at most the volume `pi^3 R^6 / 6` of the ball of the
-/// set's radius `R`).
+/// Stopped by `budget`, it returns [`QualityError::Stopped`] with the
+/// bounds of [`cone_bounds`].
 pub(crate) fn volume<S: Support>(
     set: &S,
     mut hull: Hull,
@@ -202,12 +190,13 @@ pub(crate) fn volume<S: Support>(
 ) -> Result<f64, QualityError> {
     let cost = set.size() as u64;
     let mut work = 0u64;
-    let mut cones: Vec<Cone> = Vec::new();
-    // Facets with a point beyond them, by gap (the bits of a non-negative
-    // double order as the double does).
+    // The support value of each facet's normal, indexed as the facets.
+    let mut support: Vec<f64> = Vec::new();
+    // Facets with a point beyond them, by relative depth (the bits of a
+    // non-negative double order as the double does).
     let mut queue: BinaryHeap<(u64, u32)> = BinaryHeap::new();
     for f in 0..hull.facets.len() {
-        visit(set, &hull, f, &mut cones, &mut queue);
+        visit(set, &hull, f, &mut support, &mut queue);
         work += cost;
     }
     while let Some((_, f)) = queue.pop() {
@@ -216,7 +205,7 @@ pub(crate) fn volume<S: Support>(
             continue;
         }
         budget.check(hull.facets.len(), work, || {
-            let (lower, upper) = bounds(&hull, &cones);
+            let (lower, upper) = cone_bounds(&hull, &support);
             let ball = std::f64::consts::PI.powi(3) / 6.0 * set.radius().powi(6);
             (lower, upper.min(ball))
         })?;
@@ -224,59 +213,60 @@ pub(crate) fn volume<S: Support>(
         work += cost;
         if h > hull.facets[f].offset + hull.tol {
             for g in hull.expand(f, q)? {
-                visit(set, &hull, g, &mut cones, &mut queue);
+                visit(set, &hull, g, &mut support, &mut queue);
                 work += cost;
             }
         }
     }
-    Ok(bounds(&hull, &cones).0)
+    Ok(cone_bounds(&hull, &support).0)
 }
 
-/// Records facet `f`'s [`Cone`] (cones are indexed as the facets) and
-/// queues it when a point of the set lies beyond it.
+/// Records the support value of facet `f`'s normal and queues the facet
+/// when a point of the set lies beyond it.
 fn visit<S: Support>(
     set: &S,
     hull: &Hull,
     f: usize,
-    cones: &mut Vec<Cone>,
+    support: &mut Vec<f64>,
     queue: &mut BinaryHeap<(u64, u32)>,
 ) {
     let facet = &hull.facets[f];
-    let c = hull.interior();
-    let m = Matrix6::from_fn(|r, k| hull.verts[facet.v[k] as usize][r] - c[r]);
-    let inner = m.determinant().abs() / 720.0;
     let (_, h) = set.support(&facet.normal);
-    let depth = facet.offset - facet.normal.dot(c); // > 0: c is interior
-    let s = ((h - facet.normal.dot(c)) / depth).max(1.0);
-    let outer = if s.is_finite() {
-        inner * s.powi(6)
-    } else {
-        f64::INFINITY
-    };
-    cones.resize_with(hull.facets.len(), || Cone {
-        inner: 0.0,
-        outer: 0.0,
-    });
-    cones[f] = Cone { inner, outer };
+    support.resize(hull.facets.len(), 0.0);
+    support[f] = h;
     if h > facet.offset + hull.tol {
-        let gap = outer - inner;
-        let gap = if gap.is_nan() {
-            f64::INFINITY
-        } else {
-            gap.max(0.0)
-        };
-        queue.push((gap.to_bits(), f as u32));
+        let depth = facet.offset - facet.normal.dot(hull.interior()); // > 0
+        let key = (h - facet.offset) / depth;
+        let key = if key.is_nan() { f64::INFINITY } else { key.max(0.0) };
+        queue.push((key.to_bits(), f as u32));
     }
 }
 
-/// The sums of the inner and outer volumes over the live facets.
-fn bounds(hull: &Hull, cones: &[Cone]) -> (f64, f64) {
+/// Bounds of the set's volume from the live facets of the polytope and
+/// their support values `h`. From the interior point `c` the cones over the
+/// facets tile `R^6`. In the cone of facet `f` (plane `n . x = d`) the
+/// polytope is the simplex `conv(c, f)` (its `inner` volume), and the set
+/// lies in that simplex scaled about `c` until its base reaches the support
+/// plane `n . x = h`: `inner * s^6`, `s = (h - n . c) / (d - n . c)`. The
+/// sums are the lower bound (the polytope's volume, exact when no point
+/// lies beyond any facet) and the upper bound.
+fn cone_bounds(hull: &Hull, support: &[f64]) -> (f64, f64) {
+    let c = hull.interior();
     let (mut lower, mut upper) = (0.0, 0.0);
-    for (facet, cone) in hull.facets.iter().zip(cones) {
-        if facet.alive {
-            lower += cone.inner;
-            upper += cone.outer;
+    for (facet, &h) in hull.facets.iter().zip(support) {
+        if !facet.alive {
+            continue;
         }
+        let m = Matrix6::from_fn(|r, k| hull.verts[facet.v[k] as usize][r] - c[r]);
+        let inner = m.determinant().abs() / 720.0;
+        let height = facet.offset - facet.normal.dot(c);
+        let s = ((h - facet.normal.dot(c)) / height).max(1.0);
+        lower += inner;
+        upper += if s.is_finite() {
+            inner * s.powi(6)
+        } else {
+            f64::INFINITY
+        };
     }
     (lower, upper)
 }
