@@ -141,7 +141,7 @@ fn nearest_first<S: Support>(
     let mut upper = set.radius();
     while let Some(f) = frontier.nearest(hull) {
         let offset = hull.facets[f].offset;
-        budget.check(hull.facets.len(), work, || {
+        budget.check(hull.facets.len(), hull.verts.len(), work, || {
             (offset.max(0.0), upper.max(0.0))
         })?;
         let (q, h) = set.support(&hull.facets[f].normal);
@@ -204,7 +204,7 @@ pub(crate) fn volume<S: Support>(
         if !hull.facets[f].alive {
             continue;
         }
-        budget.check(hull.facets.len(), work, || {
+        budget.check(hull.facets.len(), hull.verts.len(), work, || {
             let (lower, upper) = cone_bounds(&hull, &support);
             let ball = std::f64::consts::PI.powi(3) / 6.0 * set.radius().powi(6);
             (lower, upper.min(ball))
@@ -237,7 +237,11 @@ fn visit<S: Support>(
     if h > facet.offset + hull.tol {
         let depth = facet.offset - facet.normal.dot(hull.interior()); // > 0
         let key = (h - facet.offset) / depth;
-        let key = if key.is_nan() { f64::INFINITY } else { key.max(0.0) };
+        let key = if key.is_nan() {
+            f64::INFINITY
+        } else {
+            key.max(0.0)
+        };
         queue.push((key.to_bits(), f as u32));
     }
 }

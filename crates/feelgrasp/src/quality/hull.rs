@@ -24,7 +24,7 @@ use crate::error::QualityError;
 pub(crate) const BEYOND_TOL: f64 = 1e-11;
 /// Most points the hull will hold (below 2^16: ridge keys pack four
 /// vertex indices into 64 bits).
-const MAX_VERTICES: usize = 20_000;
+pub(crate) const MAX_VERTICES: usize = 20_000;
 
 #[derive(Clone, Debug)]
 pub(crate) struct Facet {

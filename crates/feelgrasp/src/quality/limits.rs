@@ -12,7 +12,8 @@
 //! - **support evaluations**, the dot products of a direction with a point
 //!   of the set (each support query scans every point): the work bound,
 //!   deterministic, so the same input gives the same answer on any machine;
-//! - an optional **time limit** (wall clock), checked between hull steps.
+//! - an optional **time limit** (wall clock), checked between hull steps;
+//! - and, fixed, the 20 000 vertices a hull can hold.
 //!
 //! A stopped method returns [`QualityError::Stopped`] with the bounds it had
 //! reached (docs/quality.md, "Limits").
@@ -20,6 +21,7 @@
 use std::fmt;
 use std::time::{Duration, Instant};
 
+use super::hull::MAX_VERTICES;
 use crate::error::QualityError;
 
 /// Default most facets a hull may create: about 150 MB at most.
@@ -55,6 +57,9 @@ pub enum Limit {
     Facets(usize),
     /// The support-evaluation limit.
     Work(u64),
+    /// The most vertices a hull can hold (fixed: its ridge keys pack four
+    /// vertex indices into 64 bits).
+    Vertices(usize),
     /// The time limit.
     Time(Duration),
 }
@@ -64,6 +69,7 @@ impl fmt::Display for Limit {
         match self {
             Limit::Facets(n) => write!(f, "the limit of {n} hull facets"),
             Limit::Work(n) => write!(f, "the limit of {n} support evaluations"),
+            Limit::Vertices(n) => write!(f, "the limit of {n} hull vertices"),
             Limit::Time(t) => write!(f, "the time limit of {} s", t.as_secs_f64()),
         }
     }
@@ -99,9 +105,12 @@ impl Budget {
         &self.limits
     }
 
-    /// The limit that `facets` created and `work` support evaluations (or
-    /// the clock) have reached, if any.
-    pub(crate) fn exceeded(&self, facets: usize, work: u64) -> Option<Limit> {
+    /// The limit that `facets` created, `vertices` held and `work` support
+    /// evaluations (or the clock) have reached, if any.
+    pub(crate) fn exceeded(&self, facets: usize, vertices: usize, work: u64) -> Option<Limit> {
+        if vertices >= MAX_VERTICES {
+            return Some(Limit::Vertices(MAX_VERTICES));
+        }
         if facets > self.limits.max_facets {
             return Some(Limit::Facets(self.limits.max_facets));
         }
@@ -119,10 +128,11 @@ impl Budget {
     pub(crate) fn check(
         &self,
         facets: usize,
+        vertices: usize,
         work: u64,
         bounds: impl FnOnce() -> (f64, f64),
     ) -> Result<(), QualityError> {
-        match self.exceeded(facets, work) {
+        match self.exceeded(facets, vertices, work) {
             None => Ok(()),
             Some(limit) => {
                 let (lower, upper) = bounds();
@@ -133,5 +143,37 @@ impl Budget {
                 })
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_limit_is_named_when_reached() {
+        let budget = Budget::start(Limits {
+            max_facets: 10,
+            max_work: 100,
+            time_limit: None,
+        });
+        assert_eq!(budget.exceeded(10, 7, 100), None);
+        assert_eq!(budget.exceeded(11, 7, 0), Some(Limit::Facets(10)));
+        assert_eq!(budget.exceeded(0, 7, 101), Some(Limit::Work(100)));
+        assert_eq!(
+            budget.exceeded(0, MAX_VERTICES, 0),
+            Some(Limit::Vertices(MAX_VERTICES))
+        );
+        let now = Budget::start(Limits {
+            time_limit: Some(Duration::ZERO),
+            ..Limits::default()
+        });
+        assert_eq!(now.exceeded(0, 7, 0), Some(Limit::Time(Duration::ZERO)));
+        // A limit past the clock's range never runs out.
+        let never = Budget::start(Limits {
+            time_limit: Some(Duration::MAX),
+            ..Limits::default()
+        });
+        assert_eq!(never.exceeded(0, 7, 0), None);
     }
 }
