@@ -9,10 +9,13 @@
 //! - Principal curvatures `κ1,2 = H ± sqrt(max(0, H² - K_G))`.
 //! - `A` is the mixed area: the Voronoi area for non-obtuse triangles, and
 //!   area/2 at an obtuse corner, area/4 at the others.
+//!
+//! Vertex curvature at a sharp edge measures the edge; the curvature of a
+//! surface patch, free of the creases at its border, is [`patch_curvature`].
 
 use std::f64::consts::PI;
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix2, Vector2, Vector3};
 use serde::Serialize;
 
 use super::topology::EdgeTable;
@@ -155,5 +158,106 @@ pub fn curvature(mesh: &Mesh, table: &EdgeTable) -> Curvature {
         deficit,
         boundary,
         normal,
+    }
+}
+
+/// Principal curvatures of one patch, from its own faces only.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PatchCurvature {
+    /// Larger principal curvature `κ1` (1/m), positive where the patch bends
+    /// away from its outward normal (a sphere: `1/R`).
+    pub k1: f64,
+    /// Smaller principal curvature `κ2` (1/m).
+    pub k2: f64,
+}
+
+impl PatchCurvature {
+    /// `max(|κ1|, |κ2|)` (1/m).
+    pub fn max_abs(&self) -> f64 {
+        self.k1.abs().max(self.k2.abs())
+    }
+
+    /// `|κ1 + κ2| / 2` (1/m).
+    pub fn mean_abs(&self) -> f64 {
+        (0.5 * (self.k1 + self.k2)).abs()
+    }
+}
+
+/// The shape operator of a patch fitted to its own faces: the least-squares
+/// solution `S` of `n_f ≈ n̄ + S (c_f - x̄)` over the patch's faces `f`
+/// (outward face normal `n_f` at the centroid `c_f`, weighted by face area,
+/// both projected into the tangent plane of the patch's mean normal), the
+/// normal-variation fit of Rusinkiewicz, "Estimating curvatures and their
+/// derivatives on triangle meshes" (3DPVT 2004), taken over a whole patch
+/// instead of one face. The principal curvatures are the eigenvalues of the
+/// symmetric part of `S`.
+///
+/// Only the faces of the patch enter, so the crease between two patches (the
+/// edge of a cube) adds nothing: a patch whose faces share one normal has
+/// zero curvature however few triangles it has, where vertex curvature
+/// (Meyer et al.) at the corners of a two-triangle face measures the cube's
+/// edges. A patch whose centroids do not span the plane (two triangles, a
+/// strip) is fitted along the directions they do span (pseudo-inverse);
+/// a single face is flat.
+pub fn patch_curvature(
+    mesh: &Mesh,
+    faces: &[usize],
+    normal: &Vector3<f64>,
+) -> PatchCurvature {
+    let flat = PatchCurvature { k1: 0.0, k2: 0.0 };
+    let weights: Vec<f64> = faces.iter().map(|&f| mesh.face_area(f)).collect();
+    let total: f64 = weights.iter().sum();
+    if faces.len() < 2 || normal.norm() == 0.0 || total.is_nan() || total <= 0.0 {
+        return flat;
+    }
+    let centroid = faces
+        .iter()
+        .zip(&weights)
+        .map(|(&f, w)| mesh.face_centroid(f) * *w)
+        .sum::<Vector3<f64>>()
+        / total;
+    let n = normal.normalize();
+    let (u, v) = super::sections::plane_basis(&n);
+    let mut dd = Matrix2::<f64>::zeros();
+    let mut nd = Matrix2::<f64>::zeros();
+    let mut mean_n = Vector2::<f64>::zeros();
+    for (&f, w) in faces.iter().zip(&weights) {
+        let nf = mesh.face_normal(f);
+        mean_n += *w * Vector2::new(nf.dot(&u), nf.dot(&v));
+    }
+    mean_n /= total;
+    for (&f, w) in faces.iter().zip(&weights) {
+        let d = mesh.face_centroid(f) - centroid;
+        let nf = mesh.face_normal(f);
+        let d2 = Vector2::new(d.dot(&u), d.dot(&v));
+        let n2 = Vector2::new(nf.dot(&u), nf.dot(&v)) - mean_n;
+        dd += *w * d2 * d2.transpose();
+        nd += *w * n2 * d2.transpose();
+    }
+    // Pseudo-inverse of the spread of the centroids: directions along which
+    // they do not spread carry no information about the normal's change.
+    let eig = dd.symmetric_eigen();
+    let top = eig.eigenvalues.max();
+    if top.is_nan() || top <= 0.0 {
+        return flat;
+    }
+    let mut pinv = Matrix2::<f64>::zeros();
+    for k in 0..2 {
+        let l = eig.eigenvalues[k];
+        if l > 1e-9 * top {
+            let e = eig.eigenvectors.column(k);
+            pinv += e * e.transpose() / l;
+        }
+    }
+    let s = nd * pinv;
+    let sym = (s + s.transpose()) / 2.0;
+    let e = sym.symmetric_eigenvalues();
+    let (a, b) = (e[0], e[1]);
+    if !(a.is_finite() && b.is_finite()) {
+        return flat;
+    }
+    PatchCurvature {
+        k1: a.max(b),
+        k2: a.min(b),
     }
 }

@@ -16,7 +16,7 @@ use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::Triangle;
 use serde::Serialize;
 
-use super::curvature::Curvature;
+use super::curvature::{self, Curvature};
 use super::topology::EdgeTable;
 use super::Mesh;
 
@@ -68,15 +68,17 @@ pub struct Patch {
     pub normal: Vector3<f64>,
     /// Area (m^2).
     pub area: f64,
-    /// Area-weighted mean of |H| over the patch (1/m).
+    /// `|κ1 + κ2| / 2` of the patch's own fitted shape operator (1/m): see
+    /// [`curvature::patch_curvature`].
     pub mean_curvature: f64,
-    /// The patch's own curvature `max(|κ1|, |κ2|)` (1/m) from a
-    /// least-squares fit of the normal field `n(x) ≈ n̄ + S (x - x̄)` over its
-    /// faces (the eigenvalues of the symmetric part of the 2x2 shape operator
-    /// `S` in the tangent plane); immune to the spikes that creases put on
-    /// vertex curvature. The figure patches are ranked and scored by.
+    /// The patch's own curvature `max(|κ1|, |κ2|)` (1/m) from the fit of its
+    /// normal field over its faces ([`curvature::patch_curvature`]): zero on
+    /// a flat patch however few triangles it has, since the creases at its
+    /// border do not enter. The figure patches are ranked and scored by.
     pub curvature: f64,
-    /// Largest face curvature `max(|κ1|, |κ2|)` on the patch (1/m).
+    /// Largest vertex curvature `max(|κ1|, |κ2|)` (Meyer et al.) inside the
+    /// patch, at the vertices all of whose faces are in it, and at least
+    /// `curvature` (1/m).
     pub max_curvature: f64,
     /// Largest distance of a corner from the patch's mean plane (m).
     pub flatness: f64,
@@ -87,6 +89,10 @@ pub struct Patch {
     /// The faces of the patch.
     #[serde(skip)]
     pub faces: Vec<usize>,
+    /// The sides of its faces on its border (vertex pairs): shared with a
+    /// face of another patch, or on the mesh's boundary.
+    #[serde(skip)]
+    pub border: Vec<[u32; 2]>,
 }
 
 /// Per-face curvature: the mean over its corners of `max(|κ1|, |κ2|)`.
@@ -167,9 +173,33 @@ pub fn segment(
             groups.push((pass, faces));
         }
     }
+    // `owner` holds each face's patch; the owner of a vertex is the patch
+    // its faces all lie in (`MIXED` where they do not): vertex curvature is trusted only
+    // inside a patch, away from the creases between patches.
+    let mut vertex_owner = vec![usize::MAX; mesh.vertices.len()];
+    for (f, face) in mesh.faces.iter().enumerate() {
+        for &v in face {
+            let o = &mut vertex_owner[v as usize];
+            if *o == usize::MAX {
+                *o = owner[f];
+            } else if *o != owner[f] {
+                *o = MIXED;
+            }
+        }
+    }
+    let ctx = Context {
+        mesh,
+        table,
+        curv,
+        normals: &normals,
+        areas: &areas,
+        owner: &owner,
+        vertex_owner: &vertex_owner,
+    };
     let mut patches: Vec<Patch> = groups
         .into_iter()
-        .map(|(kind, faces)| describe(mesh, curv, &kf, &normals, &areas, kind, faces, opts))
+        .enumerate()
+        .map(|(id, (kind, faces))| describe(&ctx, id, kind, faces, opts))
         .collect();
     patches.sort_by(|a, b| {
         (!a.usable)
@@ -184,17 +214,28 @@ pub fn segment(
     patches
 }
 
-#[allow(clippy::too_many_arguments)]
+/// A vertex whose faces belong to more than one patch.
+const MIXED: usize = usize::MAX - 1;
+
+/// What [`describe`] reads besides the patch itself.
+struct Context<'a> {
+    mesh: &'a Mesh,
+    table: &'a EdgeTable,
+    curv: &'a Curvature,
+    normals: &'a [Vector3<f64>],
+    areas: &'a [f64],
+    owner: &'a [usize],
+    vertex_owner: &'a [usize],
+}
+
 fn describe(
-    mesh: &Mesh,
-    curv: &Curvature,
-    kf: &[f64],
-    normals: &[Vector3<f64>],
-    areas: &[f64],
+    ctx: &Context,
+    id: usize,
     kind: PatchKind,
     faces: Vec<usize>,
     opts: &PatchOptions,
 ) -> Patch {
+    let (mesh, areas) = (ctx.mesh, ctx.areas);
     let area: f64 = faces.iter().map(|&f| areas[f]).sum();
     let w = area.max(f64::MIN_POSITIVE);
     let centroid = faces
@@ -204,26 +245,29 @@ fn describe(
         / w;
     let mut normal = faces
         .iter()
-        .map(|&f| normals[f] * areas[f])
+        .map(|&f| ctx.normals[f] * areas[f])
         .sum::<Vector3<f64>>();
     if normal.norm() > 0.0 {
         normal.normalize_mut();
     }
-    let mean_curvature = faces
+    let fit = curvature::patch_curvature(mesh, &faces, &normal);
+    let curvature = fit.max_abs();
+    let max_curvature = faces
         .iter()
-        .map(|&f| {
-            let h: f64 = mesh.faces[f]
-                .iter()
-                .map(|&v| curv.mean[v as usize].abs())
-                .sum::<f64>()
-                / 3.0;
-            h * areas[f]
-        })
-        .sum::<f64>()
-        / w;
-    let max_curvature = faces.iter().map(|&f| kf[f]).fold(0.0, f64::max);
-    let curvature = fitted_curvature(mesh, normals, areas, &faces, &centroid, &normal)
-        .unwrap_or_else(|| faces.iter().map(|&f| kf[f] * areas[f]).sum::<f64>() / w);
+        .flat_map(|&f| mesh.faces[f])
+        .filter(|&v| ctx.vertex_owner[v as usize] == id)
+        .map(|v| ctx.curv.max_abs(v as usize))
+        .fold(curvature, f64::max);
+    let mut border = Vec::new();
+    for &f in &faces {
+        let face = mesh.faces[f];
+        for k in 0..3 {
+            let inside = ctx.table.neighbour(f, k).is_some_and(|g| ctx.owner[g] == id);
+            if !inside {
+                border.push([face[k], face[(k + 1) % 3]]);
+            }
+        }
+    }
     let mut flatness: f64 = 0.0;
     let mut best = (f64::INFINITY, centroid, faces[0]);
     let c = PVec::new(centroid.x, centroid.y, centroid.z);
@@ -250,46 +294,13 @@ fn describe(
         centre: best.1,
         normal,
         area,
-        mean_curvature,
+        mean_curvature: fit.mean_abs(),
         curvature,
         max_curvature,
         flatness,
         usable: area >= opts.min_area,
         centre_face: best.2,
         faces,
+        border,
     }
-}
-
-/// `max(|κ1|, |κ2|)` of the least-squares shape operator of a patch, or
-/// `None` when its faces do not span the tangent plane.
-fn fitted_curvature(
-    mesh: &Mesh,
-    normals: &[Vector3<f64>],
-    areas: &[f64],
-    faces: &[usize],
-    centroid: &Vector3<f64>,
-    normal: &Vector3<f64>,
-) -> Option<f64> {
-    if faces.len() < 3 || normal.norm() == 0.0 {
-        return None;
-    }
-    let (u, v) = super::sections::plane_basis(normal);
-    let mut dd = nalgebra::Matrix2::<f64>::zeros();
-    let mut nd = nalgebra::Matrix2::<f64>::zeros();
-    for &f in faces {
-        let d = mesh.face_centroid(f) - centroid;
-        let d2 = nalgebra::Vector2::new(d.dot(&u), d.dot(&v));
-        let n2 = nalgebra::Vector2::new(normals[f].dot(&u), normals[f].dot(&v));
-        dd += areas[f] * d2 * d2.transpose();
-        nd += areas[f] * n2 * d2.transpose();
-    }
-    // Reject an ill-conditioned fit (faces along a line).
-    let scale = dd.trace();
-    if scale.is_nan() || scale <= 0.0 || dd.determinant() <= 1e-6 * scale * scale {
-        return None;
-    }
-    let s = nd * dd.try_inverse()?;
-    let sym = (s + s.transpose()) / 2.0;
-    let e = sym.symmetric_eigenvalues();
-    Some(e[0].abs().max(e[1].abs()))
 }
