@@ -15,7 +15,7 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{Matrix2, Vector2, Vector3};
+use nalgebra::{Matrix2, Matrix6, Vector2, Vector3, Vector6};
 use serde::Serialize;
 
 use super::topology::EdgeTable;
@@ -183,31 +183,141 @@ impl PatchCurvature {
     }
 }
 
-/// The shape operator of a patch fitted to its own faces: the least-squares
-/// solution `S` of `n_f ≈ n̄ + S (c_f - x̄)` over the patch's faces `f`
-/// (outward face normal `n_f` at the centroid `c_f`, weighted by face area,
-/// both projected into the tangent plane of the patch's mean normal), the
-/// normal-variation fit of Rusinkiewicz, "Estimating curvatures and their
-/// derivatives on triangle meshes" (3DPVT 2004), taken over a whole patch
-/// instead of one face. The principal curvatures are the eigenvalues of the
-/// symmetric part of `S`.
+/// The curvature of a patch from its own faces and vertices only, so that
+/// the crease between two patches (the edge of a cube) adds nothing: a flat
+/// patch has zero curvature however few triangles it has, where vertex
+/// curvature (Meyer et al.) at the corners of a two-triangle face measures
+/// the cube's edges.
 ///
-/// Only the faces of the patch enter, so the crease between two patches (the
-/// edge of a cube) adds nothing: a patch whose faces share one normal has
-/// zero curvature however few triangles it has, where vertex curvature
-/// (Meyer et al.) at the corners of a two-triangle face measures the cube's
-/// edges. A patch whose centroids do not span the plane (two triangles, a
-/// strip) is fitted along the directions they do span (pseudo-inverse);
-/// a single face is flat.
-pub fn patch_curvature(
-    mesh: &Mesh,
-    faces: &[usize],
-    normal: &Vector3<f64>,
-) -> PatchCurvature {
+/// The estimator is the osculating jet (Cazals and Pouget, "Estimating
+/// differential quantities using polynomial fitting of osculating jets",
+/// CAGD 22, 2005): the height `z` of the patch's vertices above the plane
+/// of its mean normal `normal` through their centroid is fitted by the
+/// quadric `z ≈ c0 + c1 x + c2 y + c3 x² + c4 x y + c5 y²` (weighted least
+/// squares, each vertex weighted by a third of the area of its faces in the
+/// patch), and the principal curvatures are those of that height field at
+/// the centroid (the eigenvalues of `I⁻¹ II`). Vertices of a polyhedral
+/// sphere or cylinder lie on the surface, so the fit recovers `1/r` even
+/// on a strip two or three faces wide.
+///
+/// When the vertices cannot fix a quadric (a two-triangle face has four
+/// corners, a strip one face wide two rows), the normals are fitted instead
+/// ([`normal_fit`]).
+pub fn patch_curvature(mesh: &Mesh, faces: &[usize], normal: &Vector3<f64>) -> PatchCurvature {
+    let flat = PatchCurvature { k1: 0.0, k2: 0.0 };
+    if faces.is_empty() || !(normal.norm() > 0.0) {
+        return flat;
+    }
+    let n = normal.normalize();
+    jet_fit(mesh, faces, &n).unwrap_or_else(|| normal_fit(mesh, faces, &n))
+}
+
+/// The vertices of `faces`, each with a third of the area of its faces.
+fn weighted_vertices(mesh: &Mesh, faces: &[usize]) -> Vec<(Vector3<f64>, f64)> {
+    let mut weight: std::collections::HashMap<u32, f64> = std::collections::HashMap::new();
+    let mut order = Vec::new();
+    for &f in faces {
+        let a = mesh.face_area(f) / 3.0;
+        for v in mesh.faces[f] {
+            let w = weight.entry(v).or_insert_with(|| {
+                order.push(v);
+                0.0
+            });
+            *w += a;
+        }
+    }
+    order
+        .into_iter()
+        .map(|v| (mesh.vertices[v as usize], weight[&v]))
+        .collect()
+}
+
+/// The osculating-jet fit of [`patch_curvature`], or `None` when the
+/// vertices do not determine a quadric.
+fn jet_fit(mesh: &Mesh, faces: &[usize], n: &Vector3<f64>) -> Option<PatchCurvature> {
+    let pts = weighted_vertices(mesh, faces);
+    let total: f64 = pts.iter().map(|(_, w)| w).sum();
+    if pts.len() < 6 || !(total > 0.0) {
+        return None;
+    }
+    let centre = pts.iter().map(|(p, w)| p * *w).sum::<Vector3<f64>>() / total;
+    // In-plane frame along the principal axes of the vertices' spread, each
+    // axis scaled to unit spread, so that a long narrow patch is fitted as
+    // well conditioned as a round one.
+    let (u0, v0) = super::sections::plane_basis(n);
+    let mut cov = Matrix2::<f64>::zeros();
+    for (p, w) in &pts {
+        let d = p - centre;
+        let q = Vector2::new(d.dot(&u0), d.dot(&v0));
+        cov += *w / total * q * q.transpose();
+    }
+    let eig = cov.symmetric_eigen();
+    let mut axes = [Vector3::zeros(); 2];
+    let mut sigma = [0.0; 2];
+    for k in 0..2 {
+        let e = eig.eigenvectors.column(k);
+        axes[k] = u0 * e[0] + v0 * e[1];
+        sigma[k] = eig.eigenvalues[k].max(0.0).sqrt();
+    }
+    if !(sigma[0] > 0.0 && sigma[1] > 0.0) {
+        return None;
+    }
+    let mut m = Matrix6::<f64>::zeros();
+    let mut rhs = Vector6::<f64>::zeros();
+    for (p, w) in &pts {
+        let d = p - centre;
+        let (x, y) = (d.dot(&axes[0]) / sigma[0], d.dot(&axes[1]) / sigma[1]);
+        let phi = Vector6::new(1.0, x, y, x * x, x * y, y * y);
+        m += (*w / total) * phi * phi.transpose();
+        rhs += (*w / total) * d.dot(n) * phi;
+    }
+    let e = m.symmetric_eigen();
+    let top = e.eigenvalues.max();
+    if !(e.eigenvalues.min() > 1e-6 * top) {
+        return None;
+    }
+    let c = m.cholesky()?.solve(&rhs);
+    // Gradient and Hessian of z in metres.
+    let g = Vector2::new(c[1] / sigma[0], c[2] / sigma[1]);
+    let hess = Matrix2::new(
+        2.0 * c[3] / (sigma[0] * sigma[0]),
+        c[4] / (sigma[0] * sigma[1]),
+        c[4] / (sigma[0] * sigma[1]),
+        2.0 * c[5] / (sigma[1] * sigma[1]),
+    );
+    // First and second fundamental forms of the graph at the centroid; the
+    // surface bending away from the outward normal (z falling) is positive.
+    let first = Matrix2::identity() + g * g.transpose();
+    let second = -hess / (1.0 + g.norm_squared()).sqrt();
+    let shape = first.try_inverse()? * second;
+    principal(&shape)
+}
+
+/// Principal curvatures: the eigenvalues of the symmetric part of `s` (the
+/// shape operator is self-adjoint; its asymmetric part is fitting error).
+fn principal(s: &Matrix2<f64>) -> Option<PatchCurvature> {
+    let sym = (s + s.transpose()) / 2.0;
+    let e = sym.symmetric_eigenvalues();
+    let (a, b) = (e[0], e[1]);
+    (a.is_finite() && b.is_finite()).then(|| PatchCurvature {
+        k1: a.max(b),
+        k2: a.min(b),
+    })
+}
+
+/// The shape operator fitted to the patch's face normals: the least-squares
+/// `S` of `n_f ≈ n̄ + S (c_f - x̄)` over the faces `f` (outward normal `n_f`
+/// at the centroid `c_f`, weighted by face area, in the tangent plane of
+/// `n`), the normal-variation fit of Rusinkiewicz, "Estimating curvatures
+/// and their derivatives on triangle meshes" (3DPVT 2004), taken over a
+/// whole patch. Centroids that do not span the plane (two triangles, a
+/// strip) are fitted along the directions they do span (pseudo-inverse); a
+/// single face, or faces sharing one normal, are flat.
+pub fn normal_fit(mesh: &Mesh, faces: &[usize], n: &Vector3<f64>) -> PatchCurvature {
     let flat = PatchCurvature { k1: 0.0, k2: 0.0 };
     let weights: Vec<f64> = faces.iter().map(|&f| mesh.face_area(f)).collect();
     let total: f64 = weights.iter().sum();
-    if faces.len() < 2 || normal.norm() == 0.0 || total.is_nan() || total <= 0.0 {
+    if faces.len() < 2 || !(total > 0.0) {
         return flat;
     }
     let centroid = faces
@@ -216,21 +326,14 @@ pub fn patch_curvature(
         .map(|(&f, w)| mesh.face_centroid(f) * *w)
         .sum::<Vector3<f64>>()
         / total;
-    let n = normal.normalize();
-    let (u, v) = super::sections::plane_basis(&n);
+    let (u, v) = super::sections::plane_basis(n);
     let mut dd = Matrix2::<f64>::zeros();
     let mut nd = Matrix2::<f64>::zeros();
-    let mut mean_n = Vector2::<f64>::zeros();
-    for (&f, w) in faces.iter().zip(&weights) {
-        let nf = mesh.face_normal(f);
-        mean_n += *w * Vector2::new(nf.dot(&u), nf.dot(&v));
-    }
-    mean_n /= total;
     for (&f, w) in faces.iter().zip(&weights) {
         let d = mesh.face_centroid(f) - centroid;
         let nf = mesh.face_normal(f);
         let d2 = Vector2::new(d.dot(&u), d.dot(&v));
-        let n2 = Vector2::new(nf.dot(&u), nf.dot(&v)) - mean_n;
+        let n2 = Vector2::new(nf.dot(&u), nf.dot(&v));
         dd += *w * d2 * d2.transpose();
         nd += *w * n2 * d2.transpose();
     }
@@ -238,7 +341,7 @@ pub fn patch_curvature(
     // they do not spread carry no information about the normal's change.
     let eig = dd.symmetric_eigen();
     let top = eig.eigenvalues.max();
-    if top.is_nan() || top <= 0.0 {
+    if !(top > 0.0) {
         return flat;
     }
     let mut pinv = Matrix2::<f64>::zeros();
@@ -249,15 +352,5 @@ pub fn patch_curvature(
             pinv += e * e.transpose() / l;
         }
     }
-    let s = nd * pinv;
-    let sym = (s + s.transpose()) / 2.0;
-    let e = sym.symmetric_eigenvalues();
-    let (a, b) = (e[0], e[1]);
-    if !(a.is_finite() && b.is_finite()) {
-        return flat;
-    }
-    PatchCurvature {
-        k1: a.max(b),
-        k2: a.min(b),
-    }
+    principal(&(nd * pinv)).unwrap_or(flat)
 }
