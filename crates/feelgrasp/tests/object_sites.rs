@@ -57,6 +57,7 @@ fn flat_faces_of_low_poly_boxes_have_zero_curvature_and_the_planar_score() {
     for (size, mesh) in [
         ([0.05, 0.05, 0.05], block(0.05, 0.05, 0.05)),
         ([0.075, 0.025, 0.015], block(0.075, 0.025, 0.015)),
+        ([0.15, 0.05, 0.03], block(0.15, 0.05, 0.03)),
         (
             [0.10, 0.06, 0.04],
             builtins::builtin("box").unwrap(),
