@@ -58,10 +58,7 @@ fn flat_faces_of_low_poly_boxes_have_zero_curvature_and_the_planar_score() {
         ([0.05, 0.05, 0.05], block(0.05, 0.05, 0.05)),
         ([0.075, 0.025, 0.015], block(0.075, 0.025, 0.015)),
         ([0.15, 0.05, 0.03], block(0.15, 0.05, 0.03)),
-        (
-            [0.10, 0.06, 0.04],
-            builtins::builtin("box").unwrap(),
-        ),
+        ([0.10, 0.06, 0.04], builtins::builtin("box").unwrap()),
         ([0.15, 0.15, 0.15], irregular(&block(0.15, 0.15, 0.15), 3)),
     ] {
         let (_, a) = analysed(&mesh, 0.02, 200);
@@ -99,7 +96,11 @@ fn curved_patches_keep_the_curvature_of_the_sphere_and_the_cylinder() {
     assert!(!usable.is_empty());
     for p in usable {
         assert!((p.curvature * r - 1.0).abs() < 0.05, "{}", p.curvature);
-        assert!((p.mean_curvature * r - 1.0).abs() < 0.05, "{}", p.mean_curvature);
+        assert!(
+            (p.mean_curvature * r - 1.0).abs() < 0.05,
+            "{}",
+            p.mean_curvature
+        );
         assert!(p.max_curvature >= p.curvature && p.max_curvature * r < 1.1);
     }
     // Cylinder: the side's larger principal curvature is 1/r (the mean
@@ -204,7 +205,10 @@ fn sites_cover_a_150_mm_face_at_the_spacing_however_it_is_triangulated() {
                             (a - x).hypot(b - y)
                         })
                         .fold(f64::INFINITY, f64::min);
-                    assert!(near <= spacing, "{name}: ({x}, {y}) is {near} m from a site");
+                    assert!(
+                        near <= spacing,
+                        "{name}: ({x}, {y}) is {near} m from a site"
+                    );
                 }
             }
         }
@@ -235,7 +239,11 @@ fn every_site_lies_on_its_face_and_pushes_along_the_inward_face_normal() {
             let n = (p1 - p0).cross(&(p2 - p0));
             let n = n / n.norm();
             // In the face's plane...
-            assert!((s.point - p0).dot(&n).abs() < 1e-12, "{}: off the plane", m.name);
+            assert!(
+                (s.point - p0).dot(&n).abs() < 1e-12,
+                "{}: off the plane",
+                m.name
+            );
             // ...and inside the triangle: all three edge tests agree.
             for (a, b) in [(p0, p1), (p1, p2), (p2, p0)] {
                 let side = (b - a).cross(&(s.point - a)).dot(&n);
@@ -334,7 +342,9 @@ fn max_sites_caps_the_list_shared_by_equally_good_faces() {
                 x.abs().max(y.abs())
             })
             .fold(0.0, f64::max);
-        assert!(reach > 0.05, "the sites reach only {reach} m from the centre");
+        assert!(
+            reach > 0.05,
+            "the sites reach only {reach} m from the centre"
+        );
     }
 }
-

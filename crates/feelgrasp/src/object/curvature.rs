@@ -205,7 +205,8 @@ impl PatchCurvature {
 /// ([`normal_fit`]).
 pub fn patch_curvature(mesh: &Mesh, faces: &[usize], normal: &Vector3<f64>) -> PatchCurvature {
     let flat = PatchCurvature { k1: 0.0, k2: 0.0 };
-    if faces.is_empty() || !(normal.norm() > 0.0) {
+    let len = normal.norm();
+    if faces.is_empty() || len.is_nan() || len <= 0.0 {
         return flat;
     }
     let n = normal.normalize();
@@ -237,7 +238,7 @@ fn weighted_vertices(mesh: &Mesh, faces: &[usize]) -> Vec<(Vector3<f64>, f64)> {
 fn jet_fit(mesh: &Mesh, faces: &[usize], n: &Vector3<f64>) -> Option<PatchCurvature> {
     let pts = weighted_vertices(mesh, faces);
     let total: f64 = pts.iter().map(|(_, w)| w).sum();
-    if pts.len() < 6 || !(total > 0.0) {
+    if pts.len() < 6 || total.is_nan() || total <= 0.0 {
         return None;
     }
     let centre = pts.iter().map(|(p, w)| p * *w).sum::<Vector3<f64>>() / total;
@@ -273,7 +274,8 @@ fn jet_fit(mesh: &Mesh, faces: &[usize], n: &Vector3<f64>) -> Option<PatchCurvat
     }
     let e = m.symmetric_eigen();
     let top = e.eigenvalues.max();
-    if !(e.eigenvalues.min() > 1e-6 * top) {
+    let low = e.eigenvalues.min();
+    if top.is_nan() || low.is_nan() || low <= 1e-6 * top {
         return None;
     }
     let c = m.cholesky()?.solve(&rhs);
@@ -317,7 +319,7 @@ pub fn normal_fit(mesh: &Mesh, faces: &[usize], n: &Vector3<f64>) -> PatchCurvat
     let flat = PatchCurvature { k1: 0.0, k2: 0.0 };
     let weights: Vec<f64> = faces.iter().map(|&f| mesh.face_area(f)).collect();
     let total: f64 = weights.iter().sum();
-    if faces.len() < 2 || !(total > 0.0) {
+    if faces.len() < 2 || total.is_nan() || total <= 0.0 {
         return flat;
     }
     let centroid = faces
@@ -341,7 +343,7 @@ pub fn normal_fit(mesh: &Mesh, faces: &[usize], n: &Vector3<f64>) -> PatchCurvat
     // they do not spread carry no information about the normal's change.
     let eig = dd.symmetric_eigen();
     let top = eig.eigenvalues.max();
-    if !(top > 0.0) {
+    if top.is_nan() || top <= 0.0 {
         return flat;
     }
     let mut pinv = Matrix2::<f64>::zeros();

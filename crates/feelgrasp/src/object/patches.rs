@@ -262,7 +262,10 @@ fn describe(
     for &f in &faces {
         let face = mesh.faces[f];
         for k in 0..3 {
-            let inside = ctx.table.neighbour(f, k).is_some_and(|g| ctx.owner[g] == id);
+            let inside = ctx
+                .table
+                .neighbour(f, k)
+                .is_some_and(|g| ctx.owner[g] == id);
             if !inside {
                 border.push([face[k], face[(k + 1) % 3]]);
             }

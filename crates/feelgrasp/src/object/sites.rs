@@ -20,7 +20,8 @@
 //! Within a patch the sites are ordered by farthest-point selection from the
 //! site nearest the patch's centre (the greedy permutation of Gonzalez,
 //! "Clustering to minimize the maximum intercluster distance", 1985), so
-//! any prefix is spread over the whole patch. Every site lies on a face of
+//! any prefix is spread over the whole patch (the first 256; the rest
+//! follow by their distance from those). Every site lies on a face of
 //! the surface and carries the **inward** unit normal (the direction a
 //! finger pushes).
 
@@ -183,7 +184,7 @@ fn patch_sites(mesh: &Mesh, p: &Patch, opts: &SiteOptions) -> Vec<(Vector3<f64>,
 /// The lattice of a patch, or `None` when the patch has no plane.
 fn lattice_for(mesh: &Mesh, p: &Patch, opts: &SiteOptions) -> Option<Lattice> {
     let n = p.normal;
-    if !(n.norm() > 0.5) || !(p.area > 0.0) {
+    if n.norm().is_nan() || n.norm() <= 0.5 || p.area.is_nan() || p.area <= 0.0 {
         return None;
     }
     let (u0, v0) = super::sections::plane_basis(&n);
@@ -353,16 +354,23 @@ fn segment_distance(q: &Vector2<f64>, a: &Vector2<f64>, b: &Vector2<f64>) -> f64
     (q - (a + ab * t)).norm()
 }
 
-/// Indices of `cands` in farthest-point order from the one nearest `start`,
-/// at most `limit`; ties go to the lower index.
+/// How many sites of a patch are put in farthest-point order; the rest
+/// follow by their distance from those, farthest first (a full order would
+/// cost the square of the lattice's size).
+const FARTHEST_POINT_PREFIX: usize = 256;
+
+/// Indices of `cands` in farthest-point order from the one nearest `start`
+/// (the first [`FARTHEST_POINT_PREFIX`]; then the rest by their distance
+/// from those), at most `limit`; ties go to the lower index.
 fn farthest_point_order(cands: &[Candidate], start: &Vector3<f64>, limit: usize) -> Vec<usize> {
     let mut order = Vec::new();
     if cands.is_empty() {
         return order;
     }
+    let limit = limit.min(cands.len());
     let mut dmin: Vec<f64> = cands.iter().map(|c| (c.point - start).norm()).collect();
     let mut next = argmin(&dmin);
-    while order.len() < limit.min(cands.len()) {
+    while order.len() < limit.min(FARTHEST_POINT_PREFIX) {
         order.push(next);
         let p = cands[next].point;
         for (d, c) in dmin.iter_mut().zip(cands) {
@@ -370,6 +378,11 @@ fn farthest_point_order(cands: &[Candidate], start: &Vector3<f64>, limit: usize)
         }
         dmin[next] = f64::NEG_INFINITY;
         next = argmax(&dmin);
+    }
+    if order.len() < limit {
+        let mut rest: Vec<usize> = (0..cands.len()).filter(|&k| dmin[k] >= 0.0).collect();
+        rest.sort_by(|&a, &b| dmin[b].total_cmp(&dmin[a]).then(a.cmp(&b)));
+        order.extend(rest.into_iter().take(limit - order.len()));
     }
     order
 }
