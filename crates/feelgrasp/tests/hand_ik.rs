@@ -3,7 +3,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use feelgrasp::hand::ik_pamh::DigitPoint;
-use feelgrasp::hand::{DlsOptions, HandError, IkAnswer, IkRequest, Pamh, PointTarget};
+use feelgrasp::hand::{
+    DlsOptions, HandError, IkAnswer, IkRequest, Pamh, PointTarget, IK_TOLERANCE,
+};
 use nalgebra::{Point3, Vector3};
 use proptest::prelude::*;
 
@@ -30,7 +32,7 @@ proptest! {
     fn ik_of_fk_returns_q(q in in_limits(), i in 0usize..3) {
         let h = Pamh::builtin();
         let target = h.model.fingertip(&q, i).unwrap();
-        let req = IkRequest { finger: i, point: DigitPoint::Tip, target, normal: None };
+        let req = IkRequest { finger: i, point: DigitPoint::Tip, target, normal: None, tolerance: IK_TOLERANCE };
         let rest = vec![0.0; 7];
         let IkAnswer::Reached(sols) = h.ik(&req, &rest).unwrap() else {
             return Err(TestCaseError::fail("FK(q) reported unreachable"));
@@ -56,7 +58,8 @@ proptest! {
             point: DigitPoint::OnDigit { digit, local: t.position, normal: t.normal.into_inner() },
             target: pose.position,
             normal: Some((pose.normal, 1e-6)),
-        };
+        tolerance: IK_TOLERANCE,
+    };
         let IkAnswer::Reached(sols) = h.ik(&req, &q).unwrap() else {
             return Err(TestCaseError::fail("taxel pose reported unreachable"));
         };
@@ -143,7 +146,8 @@ fn unreachable_targets_report_their_distance() {
             point: DigitPoint::Tip,
             target,
             normal: None,
-        };
+        tolerance: IK_TOLERANCE,
+    };
         match h.ik(&req, &rest).unwrap() {
             IkAnswer::Unreachable {
                 distance,
@@ -169,6 +173,7 @@ fn unreachable_targets_report_their_distance() {
         point: DigitPoint::Tip,
         target: Vector3::new(0.0, -0.035, 0.110),
         normal: None,
+        tolerance: IK_TOLERANCE,
     };
     let IkAnswer::Reached(s) = h.ik(&req, &rest).unwrap() else {
         panic!()
@@ -190,6 +195,7 @@ fn normal_tolerance_filters_branches() {
         point: DigitPoint::Tip,
         target,
         normal: Some((-n, 0.1)),
+        tolerance: IK_TOLERANCE,
     };
     assert!(matches!(
         h.ik(&want_opposite, &rest).unwrap(),
@@ -200,6 +206,7 @@ fn normal_tolerance_filters_branches() {
         point: DigitPoint::Tip,
         target,
         normal: Some((n, 1e-6)),
+        tolerance: IK_TOLERANCE,
     };
     let IkAnswer::Reached(s) = h.ik(&want, &rest).unwrap() else {
         panic!()
@@ -217,6 +224,7 @@ fn bad_ik_requests_are_errors() {
         point: DigitPoint::Tip,
         target: Vector3::zeros(),
         normal: None,
+        tolerance: IK_TOLERANCE,
     };
     assert!(matches!(h.ik(&req, &rest), Err(HandError::NotFound { .. })));
     let req = IkRequest {
@@ -224,6 +232,7 @@ fn bad_ik_requests_are_errors() {
         point: DigitPoint::Tip,
         target: Vector3::new(f64::NAN, 0.0, 0.0),
         normal: None,
+        tolerance: IK_TOLERANCE,
     };
     assert!(h.ik(&req, &rest).is_err());
     let req = IkRequest {
@@ -235,6 +244,7 @@ fn bad_ik_requests_are_errors() {
         },
         target: Vector3::zeros(),
         normal: None,
+        tolerance: IK_TOLERANCE,
     };
     assert!(h.ik(&req, &rest).is_err());
     assert!(h
@@ -243,8 +253,7 @@ fn bad_ik_requests_are_errors() {
                 finger: 0,
                 point: DigitPoint::Tip,
                 target: Vector3::zeros(),
-                normal: None
-            },
+                normal: None, tolerance: IK_TOLERANCE },
             &[0.0; 3]
         )
         .is_err());
@@ -260,14 +269,17 @@ proptest! {
         let target = h.model.fingertip(&q, i).unwrap();
         let seed = h.model.mid_joints();
         let t = PointTarget { link, local: Vector3::zeros(), target, normal: None };
-        match h.model.ik_dls(&t, &seed, &DlsOptions::default()) {
-            Ok(s) => {
-                let p = h.model.link_poses(&s.joints).unwrap();
-                prop_assert!(((p[link] * Point3::origin()).coords - target).norm() < 1e-8);
-            }
+        let s = h.model.ik_dls(&t, &seed, &DlsOptions::default()).unwrap();
+        // FK of the answer is the reported point at the reported residual.
+        let p = (h.model.link_poses(&s.joints).unwrap()[link] * Point3::origin()).coords;
+        prop_assert!((p - s.position).norm() < 1e-15);
+        prop_assert!(((p - target).norm() - s.residual).abs() < 1e-15);
+        if s.converged {
+            // Converged means polished: an exact target is met to rounding.
+            prop_assert!(s.residual < 1e-12, "{}", s.residual);
+        } else {
             // From one seed DLS may stop at a joint limit; the residual must say so.
-            Err(HandError::NotConverged { residual, .. }) => prop_assert!(residual > 1e-9),
-            Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
+            prop_assert!(s.residual > DlsOptions::default().tolerance);
         }
     }
 }
@@ -292,11 +304,12 @@ fn dls_converges_from_the_middle_for_central_targets() {
             target,
             normal: None,
         };
-        if let Ok(s) = h
+        let s = h
             .model
             .ik_dls(&t, &h.model.mid_joints(), &DlsOptions::default())
-        {
-            assert!(s.residual < 1e-9);
+            .unwrap();
+        if s.converged {
+            assert!(s.residual < 1e-12);
             ok += 1;
         }
     }
@@ -308,13 +321,11 @@ fn dls_converges_from_the_middle_for_central_targets() {
         target: Vector3::new(0.0, 0.0, 0.5),
         normal: None,
     };
-    match h
+    let s = h
         .model
         .ik_dls(&t, &h.model.mid_joints(), &DlsOptions::default())
-    {
-        Err(HandError::NotConverged { residual, .. }) => assert!(residual > 0.38, "{residual}"),
-        other => panic!("{other:?}"),
-    }
+        .unwrap();
+    assert!(!s.converged && s.residual > 0.38, "{s:?}");
 }
 
 #[test]
@@ -328,6 +339,7 @@ fn thumb_target_on_the_palm_axis() {
         point: DigitPoint::Tip,
         target,
         normal: None,
+        tolerance: IK_TOLERANCE,
     };
     let IkAnswer::Reached(s) = h.ik(&req, &[0.0; 7]).unwrap() else {
         panic!("on-axis target within reach")
@@ -355,7 +367,8 @@ fn dls_restarts_bound_the_distance_to_the_reach() {
             point: DigitPoint::Tip,
             target,
             normal: None,
-        };
+        tolerance: IK_TOLERANCE,
+    };
         let IkAnswer::Unreachable { distance, .. } = h.ik(&req, &[0.0; 7]).unwrap() else {
             panic!()
         };
@@ -365,15 +378,16 @@ fn dls_restarts_bound_the_distance_to_the_reach() {
             target,
             normal: None,
         };
-        match h.model.ik_dls_restarts(&t, 16, &DlsOptions::default()) {
-            Err(HandError::NotConverged { residual, .. }) => {
-                assert!(
-                    residual >= distance - 1e-9 && residual < distance + 1e-3,
-                    "{residual} vs {distance}"
-                );
-            }
-            other => panic!("{other:?}"),
-        }
+        let s = h
+            .model
+            .ik_dls_restarts(&t, 16, &DlsOptions::default())
+            .unwrap();
+        assert!(!s.converged);
+        assert!(
+            s.residual >= distance - 1e-9 && s.residual < distance + 1e-3,
+            "{} vs {distance}",
+            s.residual
+        );
     }
     // A reachable target converges.
     let q = vec![0.0, 0.0, 0.0, 1.2, 1.4, 0.0, 0.0];
@@ -384,11 +398,9 @@ fn dls_restarts_bound_the_distance_to_the_reach() {
         target,
         normal: None,
     };
-    assert!(
-        h.model
-            .ik_dls_restarts(&t, 16, &DlsOptions::default())
-            .unwrap()
-            .residual
-            < 1e-9
-    );
+    let s = h
+        .model
+        .ik_dls_restarts(&t, 16, &DlsOptions::default())
+        .unwrap();
+    assert!(s.converged && s.residual < 1e-12, "{s:?}");
 }

@@ -71,9 +71,14 @@ enum HandCommand {
         /// Wanted outward normal of the point nx,ny,nz (palm frame).
         #[arg(long, allow_hyphen_values = true)]
         normal: Option<String>,
-        /// Tolerance on the normal's angle (rad).
+        /// Position tolerance: a solution this close to the target reaches it
+        /// (m, or with a unit: 0.001mm). The default accepts a target written
+        /// with 6 decimals.
+        #[arg(long, default_value = "1e-6")]
+        tolerance: String,
+        /// Tolerance on the normal's angle (rad), with --normal.
         #[arg(long, default_value_t = 0.1)]
-        tolerance: f64,
+        normal_tolerance: f64,
         /// Place this taxel (a point of a digit pad, see `hand info`) instead of the fingertip.
         #[arg(long)]
         taxel: Option<String>,
@@ -122,14 +127,18 @@ pub fn run(args: HandArgs) -> anyhow::Result<()> {
             target,
             normal,
             tolerance,
+            normal_tolerance,
             taxel,
         } => super::hand_ik::ik(
             &hand,
-            finger,
-            &target,
-            normal.as_deref(),
-            tolerance,
-            taxel.as_deref(),
+            &super::hand_ik::IkArgs {
+                finger,
+                target: &target,
+                normal: normal.as_deref(),
+                tolerance: &tolerance,
+                normal_tolerance,
+                taxel: taxel.as_deref(),
+            },
         ),
         HandCommand::Workspace {
             hand,

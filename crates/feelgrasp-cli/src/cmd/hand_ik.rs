@@ -1,29 +1,43 @@
-//! `feelgrasp hand ik`: joint angles that put a fingertip or a taxel at a target.
+//! `feelgrasp hand ik`: joint angles that put a fingertip or a taxel at a
+//! target. Every answer carries joints: the solutions when the target is
+//! reached within the tolerance, otherwise the closest joints found with
+//! their distance to the target.
 
 use std::fmt::Write as _;
 
 use feelgrasp::hand::ik_pamh::DigitPoint;
-use feelgrasp::hand::{DlsOptions, HandError, IkAnswer, IkRequest, PointTarget};
-use serde_json::json;
+use feelgrasp::hand::{DlsOptions, IkAnswer, IkRequest, IkSolution, PointTarget};
+use serde_json::{json, Value};
 
 use crate::exit::bad_input;
 
-use super::hand::{lib, load, parse_vec3, print, v3, HandChoice};
+use super::hand::{lib, load, parse_length, parse_vec3, print, v3, HandChoice};
 
-pub(super) fn ik(
-    c: &HandChoice,
-    finger: usize,
-    target: &str,
-    normal: Option<&str>,
-    tol: f64,
-    taxel: Option<&str>,
-) -> anyhow::Result<()> {
+/// What `hand ik` was asked.
+pub(super) struct IkArgs<'a> {
+    pub(super) finger: usize,
+    pub(super) target: &'a str,
+    pub(super) normal: Option<&'a str>,
+    /// Position tolerance, a length such as `1e-6` or `0.001mm`.
+    pub(super) tolerance: &'a str,
+    /// Normal tolerance (rad).
+    pub(super) normal_tolerance: f64,
+    pub(super) taxel: Option<&'a str>,
+}
+
+pub(super) fn ik(c: &HandChoice, a: &IkArgs) -> anyhow::Result<()> {
     let h = load(c)?;
     let m = &h.model;
-    let target = parse_vec3(target, "--target")?;
-    let normal = normal.map(|n| parse_vec3(n, "--normal")).transpose()?;
-    if !(tol.is_finite() && tol >= 0.0) {
-        return Err(bad_input("--tolerance must be a non-negative angle (rad)"));
+    let finger = a.finger;
+    let target = parse_vec3(a.target, "--target")?;
+    let normal = a.normal.map(|n| parse_vec3(n, "--normal")).transpose()?;
+    let tol = parse_length(a.tolerance)
+        .map_err(|e| bad_input(format!("--tolerance (position, m): {e}")))?;
+    let ntol = a.normal_tolerance;
+    if !(ntol.is_finite() && ntol >= 0.0) {
+        return Err(bad_input(
+            "--normal-tolerance must be a non-negative angle (rad)",
+        ));
     }
     if finger >= m.fingers.len() {
         return Err(bad_input(format!(
@@ -33,7 +47,7 @@ pub(super) fn ik(
     }
     let mut rest = vec![0.0f64; m.dof()];
     m.clamp(&mut rest);
-    let taxel = match taxel {
+    let taxel = match a.taxel {
         Some(name) => {
             let t = m
                 .taxels
@@ -54,7 +68,7 @@ pub(super) fn ik(
         .as_ref()
         .map(|t| t.name.clone())
         .unwrap_or_else(|| "tip".into());
-    let value = if let Some(p) = &h.pamh {
+    let mut value = if let Some(p) = &h.pamh {
         let point = match &taxel {
             None => DigitPoint::Tip,
             Some(t) => {
@@ -73,9 +87,10 @@ pub(super) fn ik(
             finger,
             point,
             target,
-            normal: normal.map(|n| (n, tol)),
+            normal: normal.map(|n| (n, ntol)),
+            tolerance: tol,
         };
-        let sol = |s: &feelgrasp::hand::IkSolution| {
+        let sol = |s: &IkSolution| {
             json!({"joints": s.joints, "psi_branch": s.branch.psi_branch, "elbow": s.branch.elbow,
                    "position_error": s.position_error, "normal_error": s.normal_error})
         };
@@ -108,35 +123,102 @@ pub(super) fn ik(
             normal: normal.map(|n| (own, n)),
         };
         let opts = DlsOptions {
-            normal_tolerance: tol,
+            tolerance: tol,
+            normal_tolerance: ntol,
             ..DlsOptions::default()
         };
-        match m.ik_dls_restarts(&t, 16, &opts) {
-            Ok(s) => json!({"method": "dls", "finger": finger, "reached": true,
-                            "solutions": [{"joints": s.joints, "position_error": s.residual, "normal_error": s.normal_error,
-                                           "iterations": s.iterations}]}),
-            Err(HandError::NotConverged {
-                iterations,
-                residual,
-            }) => json!({"method": "dls", "finger": finger,
-                "reached": false, "reason": "not converged", "distance": residual, "iterations": iterations}),
-            Err(e) => return Err(lib(e)),
+        let s = m.ik_dls_restarts(&t, 16, &opts).map_err(lib)?;
+        if s.converged {
+            json!({"method": "dls", "finger": finger, "reached": true,
+                   "solutions": [{"joints": s.joints, "position_error": s.residual,
+                                  "normal_error": s.normal_error, "iterations": s.iterations}]})
+        } else {
+            json!({"method": "dls", "finger": finger, "reached": false, "reason": "not converged",
+                   "distance": s.residual, "closest": v3(&s.position), "joints": s.joints,
+                   "normal_error": s.normal_error, "iterations": s.iterations})
         }
     };
-    let mut value = value;
     value["point"] = json!(point_name);
+    value["tolerance"] = json!(tol);
+    if normal.is_some() {
+        value["normal_tolerance"] = json!(ntol);
+    }
+    print(c.json, &value, table(&value))
+}
+
+/// A joint vector as `hand fk --joints` takes it.
+fn joints_list(v: &Value) -> String {
+    v.as_array()
+        .into_iter()
+        .flatten()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// The human-readable answer: every solution, or the closest joints found.
+fn table(v: &Value) -> String {
     let mut t = String::new();
-    if value["reached"] == json!(true) {
-        for s in value["solutions"].as_array().into_iter().flatten() {
-            let _ = writeln!(t, "joints {}", s["joints"]);
-        }
-    } else {
-        let reason = value["reason"].as_str().unwrap_or("");
+    let head = format!(
+        "finger {} {} ({}):",
+        v["finger"], v["point"].as_str().unwrap_or(""), v["method"].as_str().unwrap_or("")
+    );
+    let solutions = v["solutions"].as_array().cloned().unwrap_or_default();
+    if v["reached"] == json!(true) {
         let _ = writeln!(
             t,
-            "not reached ({reason}); distance {}",
-            value.get("distance").unwrap_or(&json!(0.0))
+            "{head} reached within {} m, {} solution{}",
+            v["tolerance"],
+            solutions.len(),
+            if solutions.len() == 1 { "" } else { "s" }
         );
+    } else {
+        match v["reason"].as_str().unwrap_or("") {
+            "normal" => {
+                let _ = writeln!(
+                    t,
+                    "{head} not reached: position reached, best normal error {} rad exceeds {} rad",
+                    v["best_normal_error"], v["normal_tolerance"]
+                );
+            }
+            reason => {
+                let _ = writeln!(
+                    t,
+                    "{head} not reached ({reason}): distance {} m (tolerance {} m)",
+                    v["distance"], v["tolerance"]
+                );
+                if let Some(p) = v["closest"].as_array() {
+                    let _ = writeln!(
+                        t,
+                        "  closest point {}",
+                        p.iter()
+                            .map(|x| x.to_string())
+                            .collect::<Vec<_>>()
+                            .join(" ")
+                    );
+                }
+                let _ = writeln!(t, "  joints {}", joints_list(&v["joints"]));
+            }
+        }
     }
-    print(c.json, &value, t)
+    for (k, s) in solutions.iter().enumerate() {
+        let mut line = format!(
+            "  solution {}: joints {}  position error {:.3e} m",
+            k + 1,
+            joints_list(&s["joints"]),
+            s["position_error"].as_f64().unwrap_or(f64::NAN)
+        );
+        if v.get("normal_tolerance").is_some() {
+            let _ = write!(
+                line,
+                "  normal error {:.3e} rad",
+                s["normal_error"].as_f64().unwrap_or(f64::NAN)
+            );
+        }
+        if let (Some(p), Some(e)) = (s.get("psi_branch"), s.get("elbow")) {
+            let _ = write!(line, "  psi branch {p}, elbow {e}");
+        }
+        let _ = writeln!(t, "{line}");
+    }
+    t
 }

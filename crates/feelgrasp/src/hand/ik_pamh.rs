@@ -5,10 +5,17 @@
 //! `Pamh_{i,1}`, solved in closed form (both elbow branches); the thumb's
 //! `psi` comes from putting the target into the finger's plane (two
 //! branches), so the thumb has up to four solutions, fingers 1 and 2 two.
+//!
+//! A target within the request's `tolerance` of the finger's reach is
+//! reached: a target off the finger's plane (or off the circle a point of
+//! digit 2 sweeps) by a rounding error is solved for its projection, and a
+//! target just beyond a joint limit for the nearest reachable point; each
+//! solution reports its own position error.
 
 use nalgebra::{Point3, Vector3};
 
 use super::error::{HandError, Result};
+use super::ik_dls::{angle_between, IK_TOLERANCE};
 use super::pamh::{finger_joint_range, Pamh};
 
 /// A point of a finger that is to touch a target.
@@ -41,6 +48,24 @@ pub struct IkRequest {
     /// Wanted outward normal of the point, palm frame, and the tolerance on
     /// its angle (rad).
     pub normal: Option<(Vector3<f64>, f64)>,
+    /// Position tolerance (m): a solution whose point lands this close to
+    /// the target reaches it ([`IK_TOLERANCE`] accepts a target written
+    /// with 6 decimals).
+    pub tolerance: f64,
+}
+
+impl IkRequest {
+    /// The fingertip of `finger` at `target`, no normal wanted, the default
+    /// position tolerance [`IK_TOLERANCE`].
+    pub fn tip(finger: usize, target: Vector3<f64>) -> Self {
+        IkRequest {
+            finger,
+            point: DigitPoint::Tip,
+            target,
+            normal: None,
+            tolerance: IK_TOLERANCE,
+        }
+    }
 }
 
 /// A closed-form branch.
@@ -84,7 +109,7 @@ impl Branches {
     }
 }
 
-/// A solution within limits.
+/// A solution within limits and tolerance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct IkSolution {
     /// The full joint vector (other fingers as given in `rest`).
@@ -100,9 +125,9 @@ pub struct IkSolution {
 /// The answer of analytic IK.
 #[derive(Debug, Clone, PartialEq)]
 pub enum IkAnswer {
-    /// Every branch within limits (and normal tolerance).
+    /// Every branch within limits, position tolerance (and normal tolerance).
     Reached(Vec<IkSolution>),
-    /// No branch within limits reaches the target.
+    /// No branch within limits comes within the tolerance of the target.
     Unreachable {
         /// Distance from the target to the set the point can reach (m).
         distance: f64,
@@ -177,6 +202,22 @@ impl Pamh {
         local: &Vector3<f64>,
         target: &Vector3<f64>,
     ) -> Branches {
+        self.ik_branches_near(i, digit, local, target, EPS)
+    }
+
+    /// [`Pamh::ik_branches`] for a target that may miss the finger's reach
+    /// by up to `slack` (m): off the finger's plane (solved for its
+    /// projection onto the plane), off the circle a point of digit 2 sweeps,
+    /// or just beyond the two-link reach (solved for the nearest point).
+    pub fn ik_branches_near(
+        &self,
+        i: usize,
+        digit: usize,
+        local: &Vector3<f64>,
+        target: &Vector3<f64>,
+        slack: f64,
+    ) -> Branches {
+        let slack = slack.max(EPS);
         let mut out = Branches::default();
         let p = &self.params;
         let c = local.z;
@@ -185,16 +226,18 @@ impl Pamh {
         if i == 0 {
             let rho = target.x.hypot(target.y);
             if rho < EPS {
-                if c.abs() > EPS {
+                if c.abs() > slack {
                     return out;
                 }
                 psis = [(0.0, 0), (0.0, 0)];
                 npsi = 1;
             } else {
-                let s = c / rho;
-                if s.abs() > 1.0 {
+                // The plane of the thumb passes |c| from the palm's z axis:
+                // a target nearer the axis misses every plane by |c| - rho.
+                if c.abs() - rho > slack {
                     return out;
                 }
+                let s = (c / rho).clamp(-1.0, 1.0);
                 let phi = target.y.atan2(target.x);
                 let asn = s.asin();
                 psis = [
@@ -211,14 +254,14 @@ impl Pamh {
         for &(psi, pb) in &psis[..npsi] {
             let f = self.plane_frame(i, psi);
             let pf = f.inverse_transform_point(&Point3::from(*target));
-            if (pf.z - c).abs() > 1e-7 {
+            if (pf.z - c).abs() > slack {
                 continue;
             }
             let (x, y) = (pf.x, pf.y);
             let psi_ok = i != 0 || within(psi, p.thumb_range);
             if digit == 2 {
                 let ell = local.x.hypot(local.y);
-                if ((x.hypot(y)) - ell).abs() > 1e-9 || ell < EPS {
+                if ((x.hypot(y)) - ell).abs() > slack || ell < EPS {
                     continue;
                 }
                 let t2 = wrap(y.atan2(x) - local.y.atan2(local.x));
@@ -237,7 +280,7 @@ impl Pamh {
             let beta = b.atan2(a);
             let r2 = x * x + y * y;
             if ell < EPS {
-                if (r2.sqrt() - l2).abs() > 1e-9 {
+                if (r2.sqrt() - l2).abs() > slack {
                     continue;
                 }
                 let t2 = wrap(y.atan2(x));
@@ -250,11 +293,12 @@ impl Pamh {
                 });
                 continue;
             }
-            let mut d = (r2 - l2 * l2 - ell * ell) / (2.0 * l2 * ell);
-            if d.abs() > 1.0 + 1e-12 {
+            // Reachable distances from joint 2: [|L2 - ell|, L2 + ell].
+            let r = r2.sqrt();
+            if r > l2 + ell + slack || r < (l2 - ell).abs() - slack {
                 continue;
             }
-            d = d.clamp(-1.0, 1.0);
+            let d = ((r2 - l2 * l2 - ell * ell) / (2.0 * l2 * ell)).clamp(-1.0, 1.0);
             let g = d.acos();
             let elbows: &[(f64, i8)] =
                 if g.abs() < 1e-15 || (g - std::f64::consts::PI).abs() < 1e-15 {
@@ -304,10 +348,11 @@ impl Pamh {
         )
     }
 
-    /// Analytic IK: every branch within limits that puts the point at the
-    /// target (and, if asked, its normal within tolerance of the wanted one);
-    /// otherwise a typed "unreachable" answer with the distance to what the
-    /// point can reach. `rest` gives the other fingers' joints.
+    /// Analytic IK: every branch within limits that puts the point within
+    /// `req.tolerance` of the target (and, if asked, its normal within
+    /// tolerance of the wanted one); otherwise a typed "unreachable" answer
+    /// with the distance to what the point can reach and the joints that
+    /// reach the nearest point. `rest` gives the other fingers' joints.
     pub fn ik(&self, req: &IkRequest, rest: &[f64]) -> Result<IkAnswer> {
         if req.finger > 2 {
             return Err(HandError::NotFound {
@@ -318,6 +363,12 @@ impl Pamh {
         self.model.check_joints(rest)?;
         if !req.target.iter().all(|v| v.is_finite()) {
             return Err(HandError::BadArgument("target not finite".into()));
+        }
+        if !(req.tolerance.is_finite() && req.tolerance >= 0.0) {
+            return Err(HandError::BadArgument(format!(
+                "IK tolerance must be finite and non-negative, got {} m",
+                req.tolerance
+            )));
         }
         let wanted = match req.normal {
             Some((n, tol)) => {
@@ -336,7 +387,7 @@ impl Pamh {
         let range = finger_joint_range(req.finger);
         let mut sols = Vec::new();
         for b in self
-            .ik_branches(req.finger, digit, &local, &req.target)
+            .ik_branches_near(req.finger, digit, &local, &req.target, req.tolerance)
             .iter()
             .filter(|b| b.within_limits)
         {
@@ -352,21 +403,35 @@ impl Pamh {
             }
             let ang = Pamh::finger_angles(&q, req.finger);
             let (pos, n) = self.digit_point(req.finger, ang, digit, &local, &nloc);
-            let normal_error = wanted.map(|(w, _)| n.angle(&w)).unwrap_or(0.0);
-            sols.push(IkSolution {
-                joints: q,
-                branch: *b,
-                position_error: (pos - req.target).norm(),
-                normal_error,
-            });
+            let normal_error = wanted.map(|(w, _)| angle_between(&n, &w)).unwrap_or(0.0);
+            let position_error = (pos - req.target).norm();
+            if position_error <= req.tolerance.max(EPS) {
+                sols.push(IkSolution {
+                    joints: q,
+                    branch: *b,
+                    position_error,
+                    normal_error,
+                });
+            }
         }
         if sols.is_empty() {
             let (distance, closest, joints) =
                 self.nearest_reach(req.finger, digit, &local, &req.target, rest);
-            return Ok(IkAnswer::Unreachable {
-                distance,
-                closest,
+            if distance > req.tolerance {
+                return Ok(IkAnswer::Unreachable {
+                    distance,
+                    closest,
+                    joints,
+                });
+            }
+            // A near miss at a joint limit: the nearest point is the solution.
+            let ang = Pamh::finger_angles(&joints, req.finger);
+            let (_, n) = self.digit_point(req.finger, ang, digit, &local, &nloc);
+            sols.push(IkSolution {
+                branch: self.branch_of(req.finger, digit, ang, &local, &req.target),
                 joints,
+                position_error: distance,
+                normal_error: wanted.map(|(w, _)| angle_between(&n, &w)).unwrap_or(0.0),
             });
         }
         if let Some((_, tol)) = wanted {
@@ -388,6 +453,37 @@ impl Pamh {
             return Ok(IkAnswer::Reached(ok));
         }
         Ok(IkAnswer::Reached(sols))
+    }
+
+    /// The branch labels of finger angles (within limits) that put a point
+    /// near `target`: the thumb's psi root (`psi - phi` is `asin(s)` for
+    /// root 0, `pi - asin(s)` for root 1, with `phi` the target's azimuth)
+    /// and, for a point of digit 3, the sign of the elbow angle between
+    /// digit 2 and the point.
+    fn branch_of(
+        &self,
+        i: usize,
+        digit: usize,
+        angles: [f64; 3],
+        local: &Vector3<f64>,
+        target: &Vector3<f64>,
+    ) -> IkBranch {
+        let psi_branch = if i == 0 && (angles[0] - target.y.atan2(target.x)).cos() < 0.0 {
+            1
+        } else {
+            0
+        };
+        let elbow = if digit == 3 && wrap(angles[2] + local.y.atan2(local.x)) < 0.0 {
+            -1
+        } else {
+            1
+        };
+        IkBranch {
+            angles,
+            psi_branch,
+            elbow,
+            within_limits: true,
+        }
     }
 
     /// The point of the finger's reach (within limits) nearest the target:
@@ -431,8 +527,9 @@ impl Pamh {
                 }
             }
         }
-        // Projected Levenberg-Marquardt with a finite-difference Jacobian.
-        let h = 1e-7;
+        // Projected Levenberg-Marquardt with a central-difference Jacobian
+        // (error O(h^2), so the minimum is found to about 1e-12 rad).
+        let h = 1e-6;
         let mut lambda = 1e-6;
         let mut iterations = 0;
         while iterations < 200 && lambda < 1e6 {
@@ -444,10 +541,12 @@ impl Pamh {
                 if ranges[k][1] - ranges[k][0] <= 0.0 {
                     continue;
                 }
-                let mut a = best;
-                a[k] += h;
-                let (xk, _) = self.digit_point(i, a, digit, local, &zero);
-                jac.set_column(k, &((xk - x) / h));
+                let (mut ap, mut am) = (best, best);
+                ap[k] += h;
+                am[k] -= h;
+                let (xp, _) = self.digit_point(i, ap, digit, local, &zero);
+                let (xm, _) = self.digit_point(i, am, digit, local, &zero);
+                jac.set_column(k, &((xp - xm) / (2.0 * h)));
             }
             // Active set: joints at a limit that the step pushes outward stay there.
             let mut dq = Vector3::zeros();

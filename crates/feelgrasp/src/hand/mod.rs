@@ -41,7 +41,7 @@ pub mod workspace;
 pub use actuation::{Actuator, FingerForce, ForceCheck, JointServo, ServoMode};
 pub use error::{HandError, Result};
 pub use fk::TaxelPose;
-pub use ik_dls::{DlsOptions, DlsSolution, PointTarget};
+pub use ik_dls::{DlsOptions, DlsSolution, PointTarget, IK_NORMAL_TOLERANCE, IK_TOLERANCE};
 pub use ik_pamh::{DigitPoint, IkAnswer, IkBranch, IkRequest, IkSolution};
 pub use model::{Finger, HandModel, Joint, JointKind, Link, Mimic, Pad, Shape, Taxel};
 pub use pamh::{Pamh, PamhParams};
