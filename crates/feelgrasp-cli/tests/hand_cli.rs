@@ -192,7 +192,7 @@ fn ik_places_a_taxel_and_workspace_writes_ply() {
         &target,
         "--normal",
         &normal,
-        "--tolerance",
+        "--normal-tolerance",
         "1e-6",
         "--json",
     ]);
@@ -275,5 +275,233 @@ fn forces_report_torques_and_margin() {
         vec!["hand", "forces", "--force", "x"],
     ] {
         assert_eq!(run(&bad).0, 2, "{bad:?}");
+    }
+}
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("feelgrasp-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The fingertip of finger `f` at joints `q` by `hand fk`.
+fn fk_tip(hand: &str, q: &[f64], f: usize) -> [f64; 3] {
+    let joints: Vec<String> = q.iter().map(|v| v.to_string()).collect();
+    let v = json(&["hand", "fk", "--hand", hand, "--joints", &joints.join(","), "--json"]);
+    let tip = v["links"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|l| l["name"].as_str().unwrap().ends_with("_tip"))
+        .nth(f)
+        .unwrap()["position"]
+        .clone();
+    [0, 1, 2].map(|k| tip[k].as_f64().unwrap())
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt()
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+#[test]
+fn ik_reaches_a_target_copied_from_fk_with_six_decimals() {
+    // `hand fk --hand barrett_like --joints 0.3,0.5,0.4,0.6` prints finger 3's
+    // tip as 0.039489 0.000000 0.069661; its one joint's curve misses that
+    // point by 2.65e-7 m. This was "not reached", without joints.
+    let v = json(&[
+        "hand", "ik", "--hand", "barrett_like", "--finger", "2", "--target",
+        "0.039489,0.000000,0.069661", "--json",
+    ]);
+    assert_eq!(v["reached"], Value::Bool(true), "{v}");
+    assert_eq!(v["tolerance"].as_f64().unwrap(), 1e-6);
+    let s = &v["solutions"][0];
+    let q = floats(&s["joints"]);
+    assert!((q[3] - 0.6).abs() < 1e-5, "{q:?}");
+    // Checked by forward kinematics.
+    let tip = fk_tip("barrett_like", &q, 2);
+    let d = dist(tip, [0.039489, 0.0, 0.069661]);
+    assert!(d <= 1e-6 && (d - s["position_error"].as_f64().unwrap()).abs() < 1e-12);
+
+    // A tighter tolerance: not reached, with the closest joints, their point
+    // and distance.
+    let v = json(&[
+        "hand", "ik", "--hand", "barrett_like", "--finger", "2", "--target",
+        "0.039489,0.000000,0.069661", "--tolerance", "1e-7", "--json",
+    ]);
+    assert_eq!(v["reached"], Value::Bool(false), "{v}");
+    let q = floats(&v["joints"]);
+    let closest = floats(&v["closest"]);
+    let tip = fk_tip("barrett_like", &q, 2);
+    assert!(dist(tip, [closest[0], closest[1], closest[2]]) < 1e-12);
+    let d = dist(tip, [0.039489, 0.0, 0.069661]);
+    assert!((d - v["distance"].as_f64().unwrap()).abs() < 1e-12 && d > 1e-7);
+    // The same with a unit.
+    let w = json(&[
+        "hand", "ik", "--hand", "barrett_like", "--finger", "2", "--target",
+        "0.039489,0.000000,0.069661", "--tolerance", "0.0001mm", "--json",
+    ]);
+    assert_eq!(w["reached"], Value::Bool(false));
+
+    // Out of reach: the closest joints, in JSON and in the table.
+    let v = json(&[
+        "hand", "ik", "--hand", "barrett_like", "--finger", "2", "--target", "0,0,0.5", "--json",
+    ]);
+    let q = floats(&v["joints"]);
+    let d = dist(fk_tip("barrett_like", &q, 2), [0.0, 0.0, 0.5]);
+    assert!((d - v["distance"].as_f64().unwrap()).abs() < 1e-12);
+    let (code, out, _) = run(&[
+        "hand", "ik", "--hand", "barrett_like", "--finger", "2", "--target", "0,0,0.5",
+    ]);
+    assert_eq!(code, 0);
+    assert!(out.contains("not reached") && out.contains("joints "), "{out}");
+}
+
+#[test]
+fn the_ik_table_lists_every_solution() {
+    // PAMH with theta3 free to bend both ways: both elbows of finger 1 reach
+    // a target inside its reach.
+    let dir = temp_dir("ik-table");
+    let path = dir.join("pamh_both_elbows.json");
+    let builtin = include_str!("../../feelgrasp/data/hands/pamh.json");
+    let mut p: Value = serde_json::from_str(builtin).unwrap();
+    p["theta3_range"] = serde_json::json!([-1.5707963267948966, 1.5707963267948966]);
+    std::fs::write(&path, p.to_string()).unwrap();
+    let params = path.to_str().unwrap();
+    // Finger 1 at theta2 = 0.5, theta3 = 0.6; the other elbow has theta3 < 0.
+    let v = json(&["hand", "fk", "--joints", "0,0,0,0.5,0.6,0,0", "--json"]);
+    let tip = v["links"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["name"] == "f1_tip")
+        .unwrap()["position"]
+        .clone();
+    let target = &format!("{:.6},{:.6},{:.6}", tip[0], tip[1], tip[2]);
+    let v = json(&[
+        "hand", "ik", "--params", params, "--finger", "1", "--target", target, "--json",
+    ]);
+    let n = v["solutions"].as_array().unwrap().len();
+    assert_eq!(n, 2, "{v}");
+    let (code, out, err) = run(&[
+        "hand", "ik", "--params", params, "--finger", "1", "--target", target,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.matches("solution ").count(), n, "{out}");
+    for s in v["solutions"].as_array().unwrap() {
+        let joints: Vec<String> = s["joints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.to_string())
+            .collect();
+        assert!(out.contains(&joints.join(",")), "{out}");
+    }
+    assert!(out.contains("elbow 1") && out.contains("elbow -1"), "{out}");
+    // A normal no solution meets: the table still lists the solutions that
+    // reach the position, with their normal errors.
+    let (code, out, err) = run(&[
+        "hand", "ik", "--params", params, "--finger", "1", "--target", target, "--normal",
+        "0,0,-1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("not reached") && out.contains("normal error"), "{out}");
+    assert_eq!(out.matches("solution ").count(), n, "{out}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn bad(args: &[&str]) -> String {
+    let (code, _, err) = run(args);
+    assert_eq!(code, 2, "{args:?}: {err}");
+    err
+}
+
+#[test]
+fn loading_errors_name_the_file_and_the_field() {
+    let dir = temp_dir("load-errors");
+    let d = dir.to_str().unwrap();
+    // A directory where a hand file is expected.
+    let err = bad(&["hand", "info", "--hand", d]);
+    assert!(err.contains("is a directory") && err.contains("URDF file"), "{err}");
+    let err = bad(&["hand", "info", "--params", d]);
+    assert!(err.contains("is a directory"), "{err}");
+
+    // Parameter files: the file and the field.
+    let builtin: Value =
+        serde_json::from_str(include_str!("../../feelgrasp/data/hands/pamh.json")).unwrap();
+    let write = |name: &str, v: &Value| {
+        let p = dir.join(name);
+        std::fs::write(&p, serde_json::to_string_pretty(v).unwrap()).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let mut p = builtin.clone();
+    p["actuator"]["ratio"] = Value::from("fast");
+    let f = write("params_type.json", &p);
+    let err = bad(&["hand", "info", "--params", &f]);
+    assert!(err.contains(&f) && err.contains("actuator.ratio"), "{err}");
+    let mut p = builtin.clone();
+    p["palm_radius"] = Value::from(-0.05);
+    let f = write("params_value.json", &p);
+    let err = bad(&["hand", "info", "--params", &f]);
+    assert!(err.contains(&f) && err.contains("palm_radius"), "{err}");
+    let mut p = builtin.clone();
+    p.as_object_mut().unwrap().remove("digit_lengths");
+    let f = write("params_missing.json", &p);
+    let err = bad(&["hand", "info", "--params", &f]);
+    assert!(err.contains(&f) && err.contains("digit_lengths"), "{err}");
+    let f = dir.join("absent.json");
+    let err = bad(&["hand", "info", "--params", f.to_str().unwrap()]);
+    assert!(err.contains(f.to_str().unwrap()), "{err}");
+
+    // Side files: parse and validation errors name the side file.
+    let urdf = dir.join("hand.urdf");
+    std::fs::write(&urdf, include_str!("../../feelgrasp/data/hands/barrett_like.urdf")).unwrap();
+    let urdf = urdf.to_str().unwrap();
+    let side: Value =
+        serde_json::from_str(include_str!("../../feelgrasp/data/hands/barrett_like.hand.json"))
+            .unwrap();
+    let mut s = side.clone();
+    s["fingers"][1]["tip_point"][2] = Value::from("x");
+    let f = write("side_type.json", &s);
+    let err = bad(&["hand", "info", "--hand", urdf, "--side", &f]);
+    assert!(err.contains(&f) && err.contains("fingers[1].tip_point[2]"), "{err}");
+    let mut s = side.clone();
+    s["fingers"][1]["tip_link"] = Value::from("no_such_link");
+    let f = write("side_link.json", &s);
+    let err = bad(&["hand", "info", "--hand", urdf, "--side", &f]);
+    assert!(err.contains(&f) && err.contains("no_such_link"), "{err}");
+    let mut s = side.clone();
+    s["taxels"][0]["finger"] = Value::from(7);
+    let f = write("side_finger.json", &s);
+    let err = bad(&["hand", "info", "--hand", urdf, "--side", &f]);
+    assert!(err.contains(&f) && err.contains("finger 7"), "{err}");
+    let mut s = side.clone();
+    s["unknown_key"] = Value::from(1);
+    let f = write("side_unknown.json", &s);
+    let err = bad(&["hand", "info", "--hand", urdf, "--side", &f]);
+    assert!(err.contains(&f) && err.contains("unknown_key"), "{err}");
+    // The side file found beside the URDF is named too.
+    let beside = dir.join("hand.hand.json");
+    std::fs::write(&beside, "{\"fingers\": 3}").unwrap();
+    let err = bad(&["hand", "info", "--hand", urdf]);
+    assert!(err.contains(beside.to_str().unwrap()) && err.contains("fingers"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn ik_tolerances_are_checked() {
+    for args in [
+        vec!["hand", "ik", "--finger", "1", "--target", "0,0.035,0.1", "--tolerance", "-1"],
+        vec!["hand", "ik", "--finger", "1", "--target", "0,0.035,0.1", "--tolerance", "x"],
+        vec![
+            "hand", "ik", "--finger", "1", "--target", "0,0.035,0.1", "--normal", "0,0,1",
+            "--normal-tolerance", "-0.1",
+        ],
+    ] {
+        let err = bad(&args);
+        assert!(err.contains("tolerance"), "{err}");
     }
 }

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::{Args, Subcommand};
-use feelgrasp::hand::urdf_in::{from_urdf_file, side_from_json};
+use feelgrasp::hand::urdf_in::{from_urdf_file, side_from_file};
 use feelgrasp::hand::urdf_out::{link_meshes, to_side_file, to_urdf_with_meshes};
 use feelgrasp::hand::voxel::write_ply;
 use feelgrasp::hand::{builtin, HandError, HandModel, Pamh, PamhParams, Workspace};
@@ -74,10 +74,10 @@ enum HandCommand {
         /// Position tolerance: a solution this close to the target reaches it
         /// (m, or with a unit: 0.001mm). The default accepts a target written
         /// with 6 decimals.
-        #[arg(long, default_value = "1e-6")]
+        #[arg(long, default_value = "1e-6", allow_hyphen_values = true)]
         tolerance: String,
         /// Tolerance on the normal's angle (rad), with --normal.
-        #[arg(long, default_value_t = 0.1)]
+        #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
         normal_tolerance: f64,
         /// Place this taxel (a point of a digit pad, see `hand info`) instead of the fingertip.
         #[arg(long)]
@@ -169,17 +169,27 @@ pub(super) struct Loaded {
     pub(super) unresolved: Vec<String>,
 }
 
+/// What `--hand` takes, for messages.
+const HAND_CHOICES: &str = "pamh, barrett_like or a URDF file";
+
 pub(super) fn load(c: &HandChoice) -> anyhow::Result<Loaded> {
     if c.hand == "pamh" {
         let params = match &c.params {
             Some(p) => {
-                let text = std::fs::read_to_string(p)
-                    .map_err(|e| bad_input(format!("cannot read {}: {e}", p.display())))?;
-                PamhParams::from_json(&text).map_err(lib)?
+                if p.is_dir() {
+                    return Err(bad_input(format!(
+                        "--params {}: is a directory; expected a PAMH parameter file (JSON, see docs/pamh.md)",
+                        p.display()
+                    )));
+                }
+                PamhParams::from_file(p).map_err(lib)?
             }
             None => PamhParams::builtin(),
         };
-        let pamh = Pamh::new(params).map_err(lib)?;
+        let pamh = Pamh::new(params).map_err(|e| match &c.params {
+            Some(p) => lib(e.in_file(p)),
+            None => lib(e),
+        })?;
         return Ok(Loaded {
             model: pamh.model.clone(),
             pamh: Some(pamh),
@@ -190,33 +200,45 @@ pub(super) fn load(c: &HandChoice) -> anyhow::Result<Loaded> {
         return Err(bad_input("--params applies to --hand pamh only"));
     }
     let path = Path::new(&c.hand);
+    if path.is_dir() {
+        return Err(bad_input(format!(
+            "--hand {}: is a directory; expected {HAND_CHOICES}",
+            path.display()
+        )));
+    }
     if !c.hand.ends_with(".urdf") && !path.exists() {
         return Ok(Loaded {
-            model: builtin::by_name(&c.hand).map_err(lib)?,
+            model: builtin::by_name(&c.hand)
+                .map_err(|e| bad_input(format!("--hand {}: {e}; expected {HAND_CHOICES}", c.hand)))?,
             pamh: None,
             unresolved: Vec::new(),
         });
     }
     if !path.is_file() {
         return Err(bad_input(format!(
-            "cannot read {}: no such file",
+            "--hand {}: no such file; expected {HAND_CHOICES}",
             path.display()
         )));
     }
     let side_path = c.side.clone().or_else(|| {
         let p = path.with_extension("hand.json");
-        p.exists().then_some(p)
+        p.is_file().then_some(p)
     });
-    let side = match side_path {
-        Some(p) => {
-            let t = std::fs::read_to_string(&p)
-                .map_err(|e| bad_input(format!("cannot read {}: {e}", p.display())))?;
-            Some(side_from_json(&t).map_err(lib)?)
+    let side = match &side_path {
+        Some(p) if p.is_dir() => {
+            return Err(bad_input(format!(
+                "--side {}: is a directory; expected a side file (JSON)",
+                p.display()
+            )))
         }
+        Some(p) => Some(side_from_file(p).map_err(lib)?),
         None => None,
     };
-    let (model, unresolved) = from_urdf_file(path, side.as_ref())
-        .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+    // Errors in what the side file says name the side file, others the URDF.
+    let (model, unresolved) = from_urdf_file(path, side.as_ref()).map_err(|e| match (&e, &side_path) {
+        (HandError::Side(_), Some(p)) => lib(e.in_file(p)),
+        _ => lib(e.in_file(path)),
+    })?;
     Ok(Loaded {
         model,
         pamh: None,

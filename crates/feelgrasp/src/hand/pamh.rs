@@ -61,12 +61,20 @@ impl PamhParams {
         Self::from_json(PAMH_JSON).unwrap_or_else(|e| panic!("built-in pamh.json: {e}"))
     }
 
-    /// Parses and checks a parameter file.
+    /// Parses and checks a parameter file's text; errors name the field.
     pub fn from_json(text: &str) -> Result<Self> {
         let p: PamhParams = serde_json::from_str(text)
-            .map_err(|e| HandError::Invalid(format!("PAMH parameters: {e}")))?;
+            .map_err(|e| super::error::json_error("PAMH parameters", text, &e))?;
         p.validate()?;
         Ok(p)
+    }
+
+    /// Reads, parses and checks a parameter file; errors
+    /// ([`HandError::InFile`]) name the file and the field.
+    pub fn from_file(path: &std::path::Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| HandError::Invalid(format!("cannot read: {e}")).in_file(path))?;
+        Self::from_json(&text).map_err(|e| e.in_file(path))
     }
 
     /// Checks that every length is positive and every range ordered.
@@ -101,7 +109,11 @@ impl PamhParams {
             && fr >= 0.0
             && self.actuator.lead_angle + fr < std::f64::consts::FRAC_PI_2)
         {
-            return Err(HandError::Invalid("actuator angles out of range".into()));
+            return Err(HandError::Invalid(format!(
+                "actuator.friction_angle must be non-negative and actuator.lead_angle + \
+                 actuator.friction_angle less than pi/2, got {} and {}",
+                fr, self.actuator.lead_angle
+            )));
         }
         for (name, r) in [
             ("thumb_range", self.thumb_range),

@@ -351,7 +351,9 @@ fn build(
         };
         let actuator = match side.and_then(|s| s.actuators.get(&j.name).copied()) {
             Some(a) => {
-                a.validate()?;
+                a.validate().map_err(|e| {
+                    from_side(HandError::Invalid(format!("actuators.{}: {e}", j.name)))
+                })?;
                 a
             }
             None => Actuator::direct(limit),
@@ -369,21 +371,28 @@ fn build(
             actuator,
         });
     }
-    let link_of = |name: &str| -> Result<usize> {
-        by_name
-            .get(name)
-            .map(|&i| index[i])
-            .ok_or_else(|| HandError::NotFound {
-                kind: "link",
-                name: name.to_string(),
-            })
+    // From here on everything but the leaf-link fingers comes from the side
+    // file: its errors say so.
+    if let Some(s) = side {
+        if let Some(name) = s.actuators.keys().find(|n| !jnames.contains_key(n.as_str())) {
+            return Err(from_side(HandError::Invalid(format!(
+                "actuators: the URDF has no joint {name}"
+            ))));
+        }
+    }
+    let link_of = |name: &str, what: &str| -> Result<usize> {
+        by_name.get(name).map(|&i| index[i]).ok_or_else(|| {
+            from_side(HandError::Invalid(format!(
+                "{what}: the URDF has no link {name}"
+            )))
+        })
     };
     let unit = |v: [f64; 3], what: &str| -> Result<Unit<Vector3<f64>>> {
         let v = Vector3::from(v);
         if !(v.iter().all(|x| x.is_finite()) && v.norm() > 1e-12) {
-            return Err(HandError::Invalid(format!(
-                "{what}: zero or non-finite normal"
-            )));
+            return Err(from_side(HandError::Invalid(format!(
+                "{what}: zero or non-finite direction"
+            ))));
         }
         Ok(Unit::new_normalize(v))
     };
@@ -393,21 +402,21 @@ fn build(
         Some(s) if !s.fingers.is_empty() => {
             for f in &s.fingers {
                 if !finite3(&f.tip_point) {
-                    return Err(HandError::Invalid(format!(
+                    return Err(from_side(HandError::Invalid(format!(
                         "finger {}: non-finite tip",
                         f.name
-                    )));
+                    ))));
                 }
                 fingers.push(Finger {
                     name: f.name.clone(),
                     digits: f
                         .digits
                         .iter()
-                        .map(|d| link_of(d))
+                        .map(|d| link_of(d, &format!("finger {} digits", f.name)))
                         .collect::<Result<Vec<_>>>()?,
-                    tip_link: link_of(&f.tip_link)?,
+                    tip_link: link_of(&f.tip_link, &format!("finger {} tip_link", f.name))?,
                     tip_point: Vector3::from(f.tip_point),
-                    tip_normal: unit(f.tip_normal, &f.name)?,
+                    tip_normal: unit(f.tip_normal, &format!("finger {} tip_normal", f.name))?,
                 });
             }
         }
@@ -447,10 +456,18 @@ fn build(
     if let Some(s) = side {
         for t in &s.taxels {
             if !(finite3(&t.position) && t.size.iter().all(|v| v.is_finite() && *v >= 0.0)) {
-                return Err(HandError::Invalid(format!(
+                return Err(from_side(HandError::Invalid(format!(
                     "taxel {}: non-finite position or size",
                     t.name
-                )));
+                ))));
+            }
+            if t.finger >= fingers.len() {
+                return Err(from_side(HandError::Invalid(format!(
+                    "taxel {}: finger {} does not exist ({} fingers)",
+                    t.name,
+                    t.finger,
+                    fingers.len()
+                ))));
             }
             taxels.push(Taxel {
                 name: t.name.clone(),
@@ -458,9 +475,9 @@ fn build(
                 digit: t.digit,
                 row: t.row,
                 col: t.col,
-                link: link_of(&t.link)?,
+                link: link_of(&t.link, &format!("taxel {} link", t.name))?,
                 position: Vector3::from(t.position),
-                normal: unit(t.normal, &t.name)?,
+                normal: unit(t.normal, &format!("taxel {} normal", t.name))?,
                 size: t.size,
             });
         }
@@ -469,24 +486,31 @@ fn build(
     if let Some(s) = side {
         for p in &s.pads {
             if !finite3(&p.center) {
-                return Err(HandError::Invalid(format!(
+                return Err(from_side(HandError::Invalid(format!(
                     "pad {}: non-finite centre",
                     p.name
-                )));
+                ))));
             }
             pads.push(Pad {
                 name: p.name.clone(),
                 finger: p.finger,
                 digit: p.digit,
-                link: link_of(&p.link)?,
+                link: link_of(&p.link, &format!("pad {} link", p.name))?,
                 center: Vector3::from(p.center),
-                normal: unit(p.normal, &p.name)?,
-                along: unit(p.along, &p.name)?,
+                normal: unit(p.normal, &format!("pad {} normal", p.name))?,
+                along: unit(p.along, &format!("pad {} along", p.name))?,
                 half_size: p.half_size,
             });
         }
     }
-    HandModel::new(robot.name.clone(), links, joints, fingers, taxels)?.with_pads(pads)
+    HandModel::new(robot.name.clone(), links, joints, fingers, taxels)?
+        .with_pads(pads)
+        .map_err(from_side)
+}
+
+/// An error in what the side file says.
+fn from_side(e: HandError) -> HandError {
+    HandError::Side(Box::new(e))
 }
 
 /// A cylinder capped by two balls of its radius is a capsule (how capsules
@@ -538,5 +562,14 @@ fn merge_capsules(shapes: Vec<Shape>) -> Vec<Shape> {
 
 /// Parses a side file (JSON).
 pub fn side_from_json(text: &str) -> Result<SideFile> {
-    serde_json::from_str(text).map_err(|e| HandError::Invalid(format!("side file: {e}")))
+    serde_json::from_str(text)
+        .map_err(|e| super::error::json_error("side file", text, &e))
+}
+
+/// Reads and parses a side file; errors ([`HandError::InFile`]) name the
+/// file and the field.
+pub fn side_from_file(path: &std::path::Path) -> Result<SideFile> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| HandError::Invalid(format!("cannot read: {e}")).in_file(path))?;
+    side_from_json(&text).map_err(|e| e.in_file(path))
 }
