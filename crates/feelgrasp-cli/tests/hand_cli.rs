@@ -287,7 +287,15 @@ fn temp_dir(name: &str) -> std::path::PathBuf {
 /// The fingertip of finger `f` at joints `q` by `hand fk`.
 fn fk_tip(hand: &str, q: &[f64], f: usize) -> [f64; 3] {
     let joints: Vec<String> = q.iter().map(|v| v.to_string()).collect();
-    let v = json(&["hand", "fk", "--hand", hand, "--joints", &joints.join(","), "--json"]);
+    let v = json(&[
+        "hand",
+        "fk",
+        "--hand",
+        hand,
+        "--joints",
+        &joints.join(","),
+        "--json",
+    ]);
     let tip = v["links"]
         .as_array()
         .unwrap()
@@ -304,7 +312,11 @@ fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
 
 #[test]
@@ -313,8 +325,15 @@ fn ik_reaches_a_target_copied_from_fk_with_six_decimals() {
     // tip as 0.039489 0.000000 0.069661; its one joint's curve misses that
     // point by 2.65e-7 m. This was "not reached", without joints.
     let v = json(&[
-        "hand", "ik", "--hand", "barrett_like", "--finger", "2", "--target",
-        "0.039489,0.000000,0.069661", "--json",
+        "hand",
+        "ik",
+        "--hand",
+        "barrett_like",
+        "--finger",
+        "2",
+        "--target",
+        "0.039489,0.000000,0.069661",
+        "--json",
     ]);
     assert_eq!(v["reached"], Value::Bool(true), "{v}");
     assert_eq!(v["tolerance"].as_f64().unwrap(), 1e-6);
@@ -329,8 +348,17 @@ fn ik_reaches_a_target_copied_from_fk_with_six_decimals() {
     // A tighter tolerance: not reached, with the closest joints, their point
     // and distance.
     let v = json(&[
-        "hand", "ik", "--hand", "barrett_like", "--finger", "2", "--target",
-        "0.039489,0.000000,0.069661", "--tolerance", "1e-7", "--json",
+        "hand",
+        "ik",
+        "--hand",
+        "barrett_like",
+        "--finger",
+        "2",
+        "--target",
+        "0.039489,0.000000,0.069661",
+        "--tolerance",
+        "1e-7",
+        "--json",
     ]);
     assert_eq!(v["reached"], Value::Bool(false), "{v}");
     let q = floats(&v["joints"]);
@@ -341,23 +369,50 @@ fn ik_reaches_a_target_copied_from_fk_with_six_decimals() {
     assert!((d - v["distance"].as_f64().unwrap()).abs() < 1e-12 && d > 1e-7);
     // The same with a unit.
     let w = json(&[
-        "hand", "ik", "--hand", "barrett_like", "--finger", "2", "--target",
-        "0.039489,0.000000,0.069661", "--tolerance", "0.0001mm", "--json",
+        "hand",
+        "ik",
+        "--hand",
+        "barrett_like",
+        "--finger",
+        "2",
+        "--target",
+        "0.039489,0.000000,0.069661",
+        "--tolerance",
+        "0.0001mm",
+        "--json",
     ]);
     assert_eq!(w["reached"], Value::Bool(false));
 
     // Out of reach: the closest joints, in JSON and in the table.
     let v = json(&[
-        "hand", "ik", "--hand", "barrett_like", "--finger", "2", "--target", "0,0,0.5", "--json",
+        "hand",
+        "ik",
+        "--hand",
+        "barrett_like",
+        "--finger",
+        "2",
+        "--target",
+        "0,0,0.5",
+        "--json",
     ]);
     let q = floats(&v["joints"]);
     let d = dist(fk_tip("barrett_like", &q, 2), [0.0, 0.0, 0.5]);
     assert!((d - v["distance"].as_f64().unwrap()).abs() < 1e-12);
     let (code, out, _) = run(&[
-        "hand", "ik", "--hand", "barrett_like", "--finger", "2", "--target", "0,0,0.5",
+        "hand",
+        "ik",
+        "--hand",
+        "barrett_like",
+        "--finger",
+        "2",
+        "--target",
+        "0,0,0.5",
     ]);
     assert_eq!(code, 0);
-    assert!(out.contains("not reached") && out.contains("joints "), "{out}");
+    assert!(
+        out.contains("not reached") && out.contains("joints "),
+        "{out}"
+    );
 }
 
 #[test]
@@ -368,7 +423,8 @@ fn the_ik_table_lists_every_solution() {
     let path = dir.join("pamh_both_elbows.json");
     let builtin = include_str!("../../feelgrasp/data/hands/pamh.json");
     let mut p: Value = serde_json::from_str(builtin).unwrap();
-    p["theta3_range"] = serde_json::json!([-1.5707963267948966, 1.5707963267948966]);
+    p["theta3_range"] =
+        serde_json::json!([-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2]);
     std::fs::write(&path, p.to_string()).unwrap();
     let params = path.to_str().unwrap();
     // Finger 1 at theta2 = 0.5, theta3 = 0.6; the other elbow has theta3 < 0.
@@ -404,11 +460,13 @@ fn the_ik_table_lists_every_solution() {
     // A normal no solution meets: the table still lists the solutions that
     // reach the position, with their normal errors.
     let (code, out, err) = run(&[
-        "hand", "ik", "--params", params, "--finger", "1", "--target", target, "--normal",
-        "0,0,-1",
+        "hand", "ik", "--params", params, "--finger", "1", "--target", target, "--normal", "0,0,-1",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("not reached") && out.contains("normal error"), "{out}");
+    assert!(
+        out.contains("not reached") && out.contains("normal error"),
+        "{out}"
+    );
     assert_eq!(out.matches("solution ").count(), n, "{out}");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -425,7 +483,10 @@ fn loading_errors_name_the_file_and_the_field() {
     let d = dir.to_str().unwrap();
     // A directory where a hand file is expected.
     let err = bad(&["hand", "info", "--hand", d]);
-    assert!(err.contains("is a directory") && err.contains("URDF file"), "{err}");
+    assert!(
+        err.contains("is a directory") && err.contains("URDF file"),
+        "{err}"
+    );
     let err = bad(&["hand", "info", "--params", d]);
     assert!(err.contains("is a directory"), "{err}");
 
@@ -458,16 +519,24 @@ fn loading_errors_name_the_file_and_the_field() {
 
     // Side files: parse and validation errors name the side file.
     let urdf = dir.join("hand.urdf");
-    std::fs::write(&urdf, include_str!("../../feelgrasp/data/hands/barrett_like.urdf")).unwrap();
+    std::fs::write(
+        &urdf,
+        include_str!("../../feelgrasp/data/hands/barrett_like.urdf"),
+    )
+    .unwrap();
     let urdf = urdf.to_str().unwrap();
-    let side: Value =
-        serde_json::from_str(include_str!("../../feelgrasp/data/hands/barrett_like.hand.json"))
-            .unwrap();
+    let side: Value = serde_json::from_str(include_str!(
+        "../../feelgrasp/data/hands/barrett_like.hand.json"
+    ))
+    .unwrap();
     let mut s = side.clone();
     s["fingers"][1]["tip_point"][2] = Value::from("x");
     let f = write("side_type.json", &s);
     let err = bad(&["hand", "info", "--hand", urdf, "--side", &f]);
-    assert!(err.contains(&f) && err.contains("fingers[1].tip_point[2]"), "{err}");
+    assert!(
+        err.contains(&f) && err.contains("fingers[1].tip_point[2]"),
+        "{err}"
+    );
     let mut s = side.clone();
     s["fingers"][1]["tip_link"] = Value::from("no_such_link");
     let f = write("side_link.json", &s);
@@ -487,18 +556,47 @@ fn loading_errors_name_the_file_and_the_field() {
     let beside = dir.join("hand.hand.json");
     std::fs::write(&beside, "{\"fingers\": 3}").unwrap();
     let err = bad(&["hand", "info", "--hand", urdf]);
-    assert!(err.contains(beside.to_str().unwrap()) && err.contains("fingers"), "{err}");
+    assert!(
+        err.contains(beside.to_str().unwrap()) && err.contains("fingers"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn ik_tolerances_are_checked() {
     for args in [
-        vec!["hand", "ik", "--finger", "1", "--target", "0,0.035,0.1", "--tolerance", "-1"],
-        vec!["hand", "ik", "--finger", "1", "--target", "0,0.035,0.1", "--tolerance", "x"],
         vec![
-            "hand", "ik", "--finger", "1", "--target", "0,0.035,0.1", "--normal", "0,0,1",
-            "--normal-tolerance", "-0.1",
+            "hand",
+            "ik",
+            "--finger",
+            "1",
+            "--target",
+            "0,0.035,0.1",
+            "--tolerance",
+            "-1",
+        ],
+        vec![
+            "hand",
+            "ik",
+            "--finger",
+            "1",
+            "--target",
+            "0,0.035,0.1",
+            "--tolerance",
+            "x",
+        ],
+        vec![
+            "hand",
+            "ik",
+            "--finger",
+            "1",
+            "--target",
+            "0,0.035,0.1",
+            "--normal",
+            "0,0,1",
+            "--normal-tolerance",
+            "-0.1",
         ],
     ] {
         let err = bad(&args);

@@ -146,8 +146,8 @@ fn unreachable_targets_report_their_distance() {
             point: DigitPoint::Tip,
             target,
             normal: None,
-        tolerance: IK_TOLERANCE,
-    };
+            tolerance: IK_TOLERANCE,
+        };
         match h.ik(&req, &rest).unwrap() {
             IkAnswer::Unreachable {
                 distance,
@@ -253,7 +253,9 @@ fn bad_ik_requests_are_errors() {
                 finger: 0,
                 point: DigitPoint::Tip,
                 target: Vector3::zeros(),
-                normal: None, tolerance: IK_TOLERANCE },
+                normal: None,
+                tolerance: IK_TOLERANCE
+            },
             &[0.0; 3]
         )
         .is_err());
@@ -367,8 +369,8 @@ fn dls_restarts_bound_the_distance_to_the_reach() {
             point: DigitPoint::Tip,
             target,
             normal: None,
-        tolerance: IK_TOLERANCE,
-    };
+            tolerance: IK_TOLERANCE,
+        };
         let IkAnswer::Unreachable { distance, .. } = h.ik(&req, &[0.0; 7]).unwrap() else {
             panic!()
         };

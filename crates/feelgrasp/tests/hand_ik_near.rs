@@ -109,7 +109,11 @@ fn rounded_position_and_normal_converge_by_dls() {
         // The angle by atan2 (the arccosine is inaccurate for small angles).
         let angle = got.cross(&want).norm().atan2(got.dot(&want));
         assert!(angle <= IK_NORMAL_TOLERANCE);
-        assert!((angle - s.normal_error).abs() < 1e-15, "{angle} vs {}", s.normal_error);
+        assert!(
+            (angle - s.normal_error).abs() < 1e-15,
+            "{angle} vs {}",
+            s.normal_error
+        );
     }
 }
 
@@ -158,7 +162,11 @@ fn the_reported_case_converges_at_its_rounding_distance() {
     assert!(s.converged, "{s:?}");
     let distance = barrett_finger3_distance(&m, &target);
     assert!(distance > 2e-7, "the target is off the finger's curve");
-    assert!((s.residual - distance).abs() < 1e-12, "{} vs {distance}", s.residual);
+    assert!(
+        (s.residual - distance).abs() < 1e-12,
+        "{} vs {distance}",
+        s.residual
+    );
     let reached = m.fingertip(&s.joints, 2).unwrap();
     assert!(((reached - target).norm() - s.residual).abs() < 1e-15);
     assert!((s.joints[3] - 0.6).abs() < 1e-5);
@@ -206,7 +214,9 @@ fn a_looser_tolerance_accepts_a_near_miss_and_a_tighter_one_refuses_it() {
         tolerance: 1e-7,
         ..DlsOptions::default()
     };
-    let s = m.ik_dls_restarts(&tip_target(&m, 2, target), 4, &strict).unwrap();
+    let s = m
+        .ik_dls_restarts(&tip_target(&m, 2, target), 4, &strict)
+        .unwrap();
     assert!(!s.converged);
     // Not converged, still the closest joints with their residual.
     assert!((s.joints[3] - 0.6).abs() < 1e-5 && s.residual < 3e-7);
@@ -214,7 +224,9 @@ fn a_looser_tolerance_accepts_a_near_miss_and_a_tighter_one_refuses_it() {
         tolerance: -1.0,
         ..DlsOptions::default()
     };
-    assert!(m.ik_dls_restarts(&tip_target(&m, 2, target), 4, &bad).is_err());
+    assert!(m
+        .ik_dls_restarts(&tip_target(&m, 2, target), 4, &bad)
+        .is_err());
 }
 
 fn tip_request(finger: usize, target: Vector3<f64>) -> IkRequest {
@@ -303,7 +315,10 @@ fn rounded_taxel_targets_on_digit_2_are_reached_by_analytic_pamh() {
             }
         }
     }
-    assert!(near_misses > 100, "the test exercises near misses: {near_misses}");
+    assert!(
+        near_misses > 100,
+        "the test exercises near misses: {near_misses}"
+    );
 }
 
 #[test]

@@ -208,8 +208,9 @@ pub(super) fn load(c: &HandChoice) -> anyhow::Result<Loaded> {
     }
     if !c.hand.ends_with(".urdf") && !path.exists() {
         return Ok(Loaded {
-            model: builtin::by_name(&c.hand)
-                .map_err(|e| bad_input(format!("--hand {}: {e}; expected {HAND_CHOICES}", c.hand)))?,
+            model: builtin::by_name(&c.hand).map_err(|e| {
+                bad_input(format!("--hand {}: {e}; expected {HAND_CHOICES}", c.hand))
+            })?,
             pamh: None,
             unresolved: Vec::new(),
         });
@@ -235,10 +236,11 @@ pub(super) fn load(c: &HandChoice) -> anyhow::Result<Loaded> {
         None => None,
     };
     // Errors in what the side file says name the side file, others the URDF.
-    let (model, unresolved) = from_urdf_file(path, side.as_ref()).map_err(|e| match (&e, &side_path) {
-        (HandError::Side(_), Some(p)) => lib(e.in_file(p)),
-        _ => lib(e.in_file(path)),
-    })?;
+    let (model, unresolved) =
+        from_urdf_file(path, side.as_ref()).map_err(|e| match (&e, &side_path) {
+            (HandError::Side(_), Some(p)) => lib(e.in_file(p)),
+            _ => lib(e.in_file(path)),
+        })?;
     Ok(Loaded {
         model,
         pamh: None,

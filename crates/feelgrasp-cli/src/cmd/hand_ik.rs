@@ -161,7 +161,9 @@ fn table(v: &Value) -> String {
     let mut t = String::new();
     let head = format!(
         "finger {} {} ({}):",
-        v["finger"], v["point"].as_str().unwrap_or(""), v["method"].as_str().unwrap_or("")
+        v["finger"],
+        v["point"].as_str().unwrap_or(""),
+        v["method"].as_str().unwrap_or("")
     );
     let solutions = v["solutions"].as_array().cloned().unwrap_or_default();
     if v["reached"] == json!(true) {

@@ -374,7 +374,11 @@ fn build(
     // From here on everything but the leaf-link fingers comes from the side
     // file: its errors say so.
     if let Some(s) = side {
-        if let Some(name) = s.actuators.keys().find(|n| !jnames.contains_key(n.as_str())) {
+        if let Some(name) = s
+            .actuators
+            .keys()
+            .find(|n| !jnames.contains_key(n.as_str()))
+        {
             return Err(from_side(HandError::Invalid(format!(
                 "actuators: the URDF has no joint {name}"
             ))));
@@ -562,8 +566,7 @@ fn merge_capsules(shapes: Vec<Shape>) -> Vec<Shape> {
 
 /// Parses a side file (JSON).
 pub fn side_from_json(text: &str) -> Result<SideFile> {
-    serde_json::from_str(text)
-        .map_err(|e| super::error::json_error("side file", text, &e))
+    serde_json::from_str(text).map_err(|e| super::error::json_error("side file", text, &e))
 }
 
 /// Reads and parses a side file; errors ([`HandError::InFile`]) name the
