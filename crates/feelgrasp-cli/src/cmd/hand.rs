@@ -174,6 +174,11 @@ const HAND_CHOICES: &str = "pamh, barrett_like or a URDF file";
 
 pub(super) fn load(c: &HandChoice) -> anyhow::Result<Loaded> {
     if c.hand == "pamh" {
+        if c.side.is_some() {
+            return Err(bad_input(
+                "--side applies to a URDF hand only, not --hand pamh (see --params)",
+            ));
+        }
         let params = match &c.params {
             Some(p) => {
                 if p.is_dir() {
@@ -198,6 +203,12 @@ pub(super) fn load(c: &HandChoice) -> anyhow::Result<Loaded> {
     }
     if c.params.is_some() {
         return Err(bad_input("--params applies to --hand pamh only"));
+    }
+    if c.side.is_some() && !Path::new(&c.hand).is_file() && !c.hand.ends_with(".urdf") {
+        return Err(bad_input(format!(
+            "--side applies to a URDF hand only, not --hand {}",
+            c.hand
+        )));
     }
     let path = Path::new(&c.hand);
     if path.is_dir() {
