@@ -65,7 +65,7 @@ fn rounded_fk_targets_converge_by_dls_on_both_builtin_hands() {
     let mut rng = ChaCha8Rng::seed_from_u64(2026);
     for m in &hands {
         for f in 0..m.fingers.len() {
-            for _ in 0..40 {
+            for _ in 0..200 {
                 let q = random_q(m, &mut rng);
                 let exact = m.fingertip(&q, f).unwrap();
                 let target = round6(exact);
@@ -94,7 +94,7 @@ fn rounded_position_and_normal_converge_by_dls() {
     let h = Pamh::builtin();
     let m = &h.model;
     let mut rng = ChaCha8Rng::seed_from_u64(8);
-    for _ in 0..40 {
+    for _ in 0..200 {
         let q = random_q(m, &mut rng);
         let target = round6(m.fingertip(&q, 0).unwrap());
         let want = round6(h.tip_normal(0, [q[0], q[1], q[2]]).into_inner());
@@ -114,6 +114,37 @@ fn rounded_position_and_normal_converge_by_dls() {
             "{angle} vs {}",
             s.normal_error
         );
+    }
+}
+
+#[test]
+fn a_normal_target_near_the_joint_limits_converges_quadratically() {
+    // The thumb curled near its limits, tip position and normal wanted,
+    // rounded. The normal's rows of the Jacobian once kept the spin about
+    // the normal, which does not move it: from the middle of the ranges the
+    // solve crept (not converged after 200 iterations, 707 from the answer
+    // itself). Gauss-Newton on the right model takes a few dozen.
+    let h = Pamh::builtin();
+    let m = &h.model;
+    let q = [
+        -1.3453265900159181,
+        1.5213032528768937,
+        1.5239744534353317,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ];
+    let target = round6(m.fingertip(&q, 0).unwrap());
+    let want = round6(h.tip_normal(0, [q[0], q[1], q[2]]).into_inner());
+    let t = PointTarget {
+        normal: Some((m.fingers[0].tip_normal.into_inner(), want)),
+        ..tip_target(m, 0, target)
+    };
+    for seed in [q.to_vec(), m.mid_joints()] {
+        let s = m.ik_dls(&t, &seed, &DlsOptions::default()).unwrap();
+        assert!(s.converged && s.iterations < 60, "{s:?}");
+        assert!((m.fingertip(&s.joints, 0).unwrap() - target).norm() <= IK_TOLERANCE);
     }
 }
 

@@ -218,14 +218,25 @@ impl HandModel {
             iterations += 1;
             let full = self.jacobian_from_links(&poses, t.link, &t.local);
             let mut jac = DMatrix::zeros(rows, dofs.len());
+            // The normal `n` turns with the part of the angular velocity
+            // across it (`dn/dt = omega x n`): the rotation error changes by
+            // `(I - n n^T) omega`, scaled by w. The part along `n` does not
+            // move the normal; leaving it in would ask for no spin about the
+            // normal, an equation the error does not have, and slow the
+            // convergence to linear.
+            let across = normal.map(|(l, _)| {
+                let n = poses[t.link].rotation * l;
+                nalgebra::Matrix3::identity() - n * n.transpose()
+            });
             for (c, &d) in dofs.iter().enumerate() {
                 for r in 0..3 {
                     jac[(r, c)] = full[(r, d)];
                 }
-                if rows == 6 {
-                    // The normal turns with the angular velocity: scale by w.
+                if let Some(p) = &across {
+                    let omega = Vector3::new(full[(3, d)], full[(4, d)], full[(5, d)]);
+                    let turn = p * omega * w;
                     for r in 0..3 {
-                        jac[(r + 3, c)] = w * full[(r + 3, d)];
+                        jac[(r + 3, c)] = turn[r];
                     }
                 }
             }
@@ -256,8 +267,13 @@ impl HandModel {
                 }
             }
             if !solved {
-                // A non-finite Jacobian: nothing better can be found from here.
-                break;
+                // Singular to working precision (a singular configuration
+                // under tiny damping): damp more, as after a rejected step.
+                lambda *= 4.0;
+                if lambda > LAMBDA_MAX {
+                    break;
+                }
+                continue;
             }
             let mut cand = q.clone();
             for (c, &d) in dofs.iter().enumerate() {
