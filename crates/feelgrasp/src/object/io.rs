@@ -6,7 +6,7 @@
 //! header's element counts must fit in the bytes (or lines) that follow, so
 //! a 2 GB claim in a small file is an error, not an allocation.
 
-use std::io::{BufRead, BufReader, Cursor, Read};
+use std::io::{BufReader, Cursor, Read};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use nalgebra::Vector3;
@@ -413,30 +413,24 @@ fn as_index_list(p: &Property) -> Option<Vec<i64>> {
     })
 }
 
-/// Parses a PLY file (ASCII or binary): the `vertex` element's `x y z` and
-/// the `face` element's `vertex_indices` (or `vertex_index`) lists,
-/// fan-triangulated.
-pub fn parse_ply(name: &str, bytes: &[u8]) -> Result<Mesh> {
-    // Header numbers beyond u64 make the header parser fail hard.
-    let header_end = bytes
-        .windows(10)
-        .position(|w| w == b"end_header")
-        .unwrap_or(bytes.len());
-    if long_number(&bytes[..header_end], 18).is_some() {
-        return Err(parse_error(name, "PLY", "header: a number is too large"));
-    }
-    let parser = Parser::<DefaultElement>::new();
-    let mut reader = BufReader::new(Cursor::new(bytes));
-    let header = parser
-        .read_header(&mut reader)
-        .map_err(|e| parse_error(name, "PLY", format!("header: {e}")))?;
-    // The bytes left after the header bound what the payload can hold.
-    let consumed = bytes.len() - reader.fill_buf().map(|b| b.len()).unwrap_or(0);
-    let rest = &bytes[consumed.min(bytes.len())..];
+/// The first line of a ply-rs error: the line number and what was expected
+/// (the rest is the parser's internal state, of no use to a reader).
+fn first_line(e: &std::io::Error) -> String {
+    let text = e.to_string();
+    text.lines().next().unwrap_or("").trim().to_string()
+}
+
+/// Checks that the element counts of a PLY header fit in the `rest` of the
+/// file after the header: in ASCII every entry takes a line of its own, in
+/// binary at least the bytes of its scalars and list counts. The check is
+/// against the whole remainder of the file (a lying header is refused
+/// before the parser allocates for it).
+fn check_ply_counts(name: &str, header: &ply_rs_bw::ply::Header, rest: &[u8]) -> Result<()> {
     let lines = rest
         .split(|&b| b == b'\n')
-        .filter(|l| !l.is_empty())
+        .filter(|l| !l.trim_ascii().is_empty())
         .count() as u64;
+    let (mut need_lines, mut need_bytes) = (0u64, 0u64);
     for (ename, e) in &header.elements {
         let count = e.count as u64;
         if e.properties.is_empty() {
@@ -449,34 +443,75 @@ pub fn parse_ply(name: &str, bytes: &[u8]) -> Result<Mesh> {
             }
             continue;
         }
+        let min: u64 = e
+            .properties
+            .values()
+            .map(|p| match &p.data_type {
+                PropertyType::Scalar(s) => scalar_size(s),
+                PropertyType::List(i, _) => scalar_size(i),
+            })
+            .sum();
+        need_lines = need_lines.saturating_add(count);
+        need_bytes = need_bytes.saturating_add(count.saturating_mul(min));
         let fits = match header.encoding {
-            Encoding::Ascii => count <= lines,
-            _ => {
-                let min: u64 = e
-                    .properties
-                    .values()
-                    .map(|p| match &p.data_type {
-                        PropertyType::Scalar(s) => scalar_size(s),
-                        PropertyType::List(i, _) => scalar_size(i),
-                    })
-                    .sum();
-                count.saturating_mul(min) <= rest.len() as u64
-            }
+            Encoding::Ascii => need_lines <= lines,
+            _ => need_bytes <= rest.len() as u64,
         };
         if !fits {
+            let room = match header.encoding {
+                Encoding::Ascii => format!("the {lines} lines"),
+                _ => format!("the {} bytes", rest.len()),
+            };
             return Err(parse_error(
                 name,
                 "PLY",
                 format!(
-                    "header declares {count} {ename:?} elements, more than the {} bytes after the header can hold",
-                    rest.len()
+                    "header declares {count} {ename:?} elements, more than {room} after the header can hold (truncated or corrupt)"
                 ),
             ));
         }
     }
+    Ok(())
+}
+
+/// Parses a PLY file (ASCII or binary): the `vertex` element's `x y z` and
+/// the `face` element's `vertex_indices` (or `vertex_index`) lists,
+/// fan-triangulated. Other properties (normals, colours, texture
+/// coordinates) and other elements are read and ignored.
+pub fn parse_ply(name: &str, bytes: &[u8]) -> Result<Mesh> {
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(parse_error(name, "PLY", "the file is empty"));
+    }
+    if !bytes.starts_with(b"ply") {
+        return Err(parse_error(
+            name,
+            "PLY",
+            "the file does not begin with the line \"ply\"",
+        ));
+    }
+    let Some(header_end) = bytes.windows(10).position(|w| w == b"end_header") else {
+        return Err(parse_error(
+            name,
+            "PLY",
+            "header: no \"end_header\" line (the header is incomplete)",
+        ));
+    };
+    // Header numbers beyond u64 make the header parser fail hard.
+    if long_number(&bytes[..header_end], 18).is_some() {
+        return Err(parse_error(name, "PLY", "header: a number is too large"));
+    }
+    let parser = Parser::<DefaultElement>::new();
+    let mut reader = BufReader::new(Cursor::new(bytes));
+    let header = parser
+        .read_header(&mut reader)
+        .map_err(|e| parse_error(name, "PLY", format!("header: {}", first_line(&e))))?;
+    // Where the header ended: what the cursor has read, less what is still
+    // buffered (the buffer holds only the next few KiB of the payload).
+    let consumed = reader.get_ref().position() as usize - reader.buffer().len();
+    check_ply_counts(name, &header, &bytes[consumed.min(bytes.len())..])?;
     let payload = parser
         .read_payload(&mut reader, &header)
-        .map_err(|e| parse_error(name, "PLY", format!("payload: {e}")))?;
+        .map_err(|e| parse_error(name, "PLY", format!("payload: {}", first_line(&e))))?;
     let verts = payload
         .get("vertex")
         .ok_or_else(|| parse_error(name, "PLY", "no \"vertex\" element"))?;
