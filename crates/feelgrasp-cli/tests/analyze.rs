@@ -94,3 +94,47 @@ fn output_file_is_written_whole() {
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(v["shape_class"]["class"], "round");
 }
+
+fn tmp(name: &str, bytes: &[u8]) -> String {
+    let dir = std::env::temp_dir().join(format!("feelgrasp-cli-analyze-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, bytes).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+#[test]
+fn bad_numbers_exit_2_with_line_or_vertex() {
+    // Coordinates whose squares overflow.
+    let huge = tmp(
+        "huge.obj",
+        b"v 0 0 0\nv 1e154 0 0\nv 0 1e154 0\nv 0 0 1e154\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+    );
+    let (code, out, err) = run(&[&huge, "--json"]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty());
+    assert!(err.contains("huge.obj") && err.contains("vertex 1 has a coordinate of 1e154 m"), "{err}");
+    let bad = tmp("bad.obj", b"v 0 0 0\nv 1 0 0,5\nv 0 1 0\nf 1 2 3\n");
+    let (code, _, err) = run(&[&bad]);
+    assert_eq!(code, 2);
+    assert!(err.contains("bad.obj") && err.contains("line 2"), "{err}");
+    let empty = tmp("empty.ply", b"");
+    let (code, _, err) = run(&[&empty]);
+    assert_eq!(code, 2);
+    assert_eq!(err.trim(), format!("feelgrasp: {empty}: malformed PLY file: the file is empty"));
+}
+
+#[test]
+fn a_mesh_too_large_to_grasp_warns_on_stderr_and_in_json() {
+    let (code, out, err) = run(&["builtin:box", "--scale", "1000", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning") && err.contains("--units mm"), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["warnings"][0]["kind"], "too_large_to_grasp");
+    assert!(v["warnings"][0]["diagonal"].as_f64().unwrap() > 100.0);
+    let (code, out, err) = run(&["builtin:box", "--json"]);
+    assert_eq!(code, 0);
+    assert!(err.is_empty(), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["warnings"].as_array().unwrap().len(), 0);
+}

@@ -37,11 +37,34 @@ pub enum GraspError {
         /// Its value.
         value: f64,
     },
-    /// Too few friction-cone edges.
-    #[error("field `edges` must be an integer of at least 3 (got {value})")]
-    TooFewEdges {
+    /// A number of friction-cone edges that is not a whole number in
+    /// `3..=MAX_EDGES`.
+    #[error("field `edges` must be a whole number from 3 to {max} (got {value})", max = crate::grasp::MAX_EDGES)]
+    BadEdges {
         /// The value given.
         value: f64,
+    },
+    /// A number beyond what the analysis can take without overflow or
+    /// loss of meaning.
+    #[error("field `{field}` {reason}")]
+    OutOfRange {
+        /// The offending field, e.g. `contacts[1].point`.
+        field: String,
+        /// What is wrong and what is accepted.
+        reason: String,
+    },
+    /// More primitive wrenches than the quality analysis accepts.
+    #[error("fields `contacts` and `edges`: {contacts} contacts with {per_contact} primitive wrenches each make {count}, more than the {limit} the analysis accepts (its hulls and programs grow much faster than the count); use fewer cone edges or fewer contacts")]
+    TooManyWrenches {
+        /// Contacts in the grasp.
+        contacts: usize,
+        /// Primitive wrenches per contact (1 frictionless, `edges` hard,
+        /// `2 edges` soft with torsion).
+        per_contact: usize,
+        /// Their product.
+        count: usize,
+        /// The limit, [`crate::grasp::MAX_PRIMITIVE_WRENCHES`].
+        limit: usize,
     },
     /// Unknown contact model name.
     #[error("field `model` must be \"frictionless\", \"hard\" or \"soft\" (got {value:?})")]

@@ -14,6 +14,36 @@ pub const DEFAULT_MU: f64 = 0.5;
 /// Default number of friction-cone edges.
 pub const DEFAULT_EDGES: usize = 8;
 
+/// The most friction-cone edges a grasp description may ask for. With 64
+/// edges the inscribed linear cone already reaches `cos(pi / 64) = 0.9988`
+/// of the exact cone's radius (the exact cone is `force_closure_exact`),
+/// and the cost of every closure and quality figure grows with the edges.
+pub const MAX_EDGES: usize = 64;
+
+/// The most primitive wrenches (contacts times wrenches per contact) a grasp
+/// description may make. Measured on 2048 wrenches (32 contacts x 64 edges,
+/// or 256 x 8), the full analysis takes about 20 s and 0.8 GB; at 19 200
+/// (300 x 64) it ran out of 13 GB.
+pub const MAX_PRIMITIVE_WRENCHES: usize = 2048;
+
+/// The largest coordinate (m) of a contact point or center. A million
+/// kilometres: beyond any object in any unit mistake, and small enough that
+/// moments, their squares and the hull volumes (sixth powers of the scaled
+/// wrenches) stay far inside double precision.
+pub const MAX_COORDINATE: f64 = 1e9;
+
+/// The largest friction coefficient. Real ones are below about 2; at 1000
+/// the cone's half-angle is within 0.06 degrees of a half-space, and larger
+/// values make cone edges whose squares swamp the analysis.
+pub const MAX_FRICTION: f64 = 1e3;
+
+/// The widest ratio, either way, between a contact's distance from the
+/// center and the torque scale `L` (and between the torsion length and
+/// `L`): beyond it the moments of the scaled wrenches are a million times
+/// the forces or a millionth of them, and the smaller part is lost in the
+/// rounding of the closure and quality solvers.
+pub const MAX_SCALE_RATIO: f64 = 1e6;
+
 /// A validated grasp.
 ///
 /// Wrenches for closure and quality are `w = (f; (p - c) x f / L)` with `c`
@@ -42,6 +72,13 @@ pub struct Grasp {
 /// "torque_scale":L}`. Defaults: mu 0.5, edges 8, hard fingers, torsion 0,
 /// center = centroid of the contacts, L = the largest distance from the
 /// center to a contact (1 if all contacts sit on the center).
+///
+/// [`build`](GraspSpec::build) refuses, naming the field, anything that
+/// would make a non-finite or meaningless number later: coordinates beyond
+/// [`MAX_COORDINATE`], friction beyond [`MAX_FRICTION`], more than
+/// [`MAX_EDGES`] edges or [`MAX_PRIMITIVE_WRENCHES`] primitive wrenches, and
+/// a torque scale (or torsion) out of scale with the contacts by more than
+/// [`MAX_SCALE_RATIO`].
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct GraspSpec {
@@ -49,7 +86,7 @@ pub struct GraspSpec {
     pub contacts: Vec<ContactSpec>,
     /// Friction coefficient for contacts that give none.
     pub mu: Option<f64>,
-    /// Number of friction-cone edges (integer, at least 3).
+    /// Number of friction-cone edges (a whole number, 3 to [`MAX_EDGES`]).
     pub edges: Option<f64>,
     /// `frictionless`, `hard` or `soft`.
     pub model: Option<String>,
@@ -73,12 +110,37 @@ pub struct ContactSpec {
     pub mu: Option<f64>,
 }
 
-fn finite3(v: [f64; 3], field: impl FnOnce() -> String) -> Result<Vector3<f64>, GraspError> {
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(Vector3::from(v))
-    } else {
-        Err(GraspError::NonFinite { field: field() })
+fn finite3(v: [f64; 3], field: impl Fn() -> String) -> Result<Vector3<f64>, GraspError> {
+    if !v.iter().all(|x| x.is_finite()) {
+        return Err(GraspError::NonFinite { field: field() });
     }
+    Ok(Vector3::from(v))
+}
+
+/// A point: finite and within [`MAX_COORDINATE`] of the origin on each axis.
+fn point3(v: [f64; 3], field: impl Fn() -> String) -> Result<Vector3<f64>, GraspError> {
+    let p = finite3(v, &field)?;
+    match p.iter().find(|x| x.abs() > MAX_COORDINATE) {
+        Some(x) => Err(GraspError::OutOfRange {
+            field: field(),
+            reason: format!(
+                "has a coordinate of {x:e} m, beyond the {MAX_COORDINATE:e} m the analysis accepts (moments and their squares would overflow); are the numbers in metres?"
+            ),
+        }),
+        None => Ok(p),
+    }
+}
+
+/// The unit vector along `v`, or `None` for a (numerically) zero vector.
+/// Scaling by the largest component first keeps the length from
+/// overflowing or underflowing.
+fn unit(v: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let big = v.amax();
+    if !(big.is_finite() && big > 0.0) {
+        return None;
+    }
+    let s = v / big;
+    (big * s.norm() > 1e-12).then(|| s / s.norm())
 }
 
 fn friction(mu: f64, field: impl Fn() -> String) -> Result<f64, GraspError> {
@@ -89,9 +151,36 @@ fn friction(mu: f64, field: impl Fn() -> String) -> Result<f64, GraspError> {
             field: field(),
             value: mu,
         })
+    } else if mu > MAX_FRICTION {
+        Err(GraspError::OutOfRange {
+            field: field(),
+            reason: format!(
+                "is {mu:e}, more than the {MAX_FRICTION} accepted (real friction coefficients are below about 2)"
+            ),
+        })
     } else {
         Ok(mu)
     }
+}
+
+/// Checks a given torque scale against the contacts' largest distance
+/// `arm` from the center (contact `far`): the ratio must lie within
+/// [`MAX_SCALE_RATIO`] either way.
+fn check_scale(l: f64, arm: f64, far: usize) -> Result<(), GraspError> {
+    if arm == 0.0 {
+        return Ok(());
+    }
+    let ratio = arm / l;
+    if ratio > MAX_SCALE_RATIO || ratio < 1.0 / MAX_SCALE_RATIO {
+        return Err(GraspError::OutOfRange {
+            field: "torque_scale".into(),
+            reason: format!(
+                "({l:e} m) is out of scale with the grasp: contacts[{far}].point lies {arm:e} m from `center`, and that distance over the torque scale must lie between {:e} and {MAX_SCALE_RATIO:e} (the object's largest radius is the usual choice)",
+                1.0 / MAX_SCALE_RATIO
+            ),
+        });
+    }
+    Ok(())
 }
 
 impl GraspSpec {
@@ -103,30 +192,27 @@ impl GraspSpec {
         let mu = friction(self.mu.unwrap_or(DEFAULT_MU), || "mu".into())?;
         let mut contacts = Vec::with_capacity(self.contacts.len());
         for (i, c) in self.contacts.iter().enumerate() {
-            let point = finite3(c.point, || format!("contacts[{i}].point"))?;
+            let point = point3(c.point, || format!("contacts[{i}].point"))?;
             let normal = finite3(c.normal, || format!("contacts[{i}].normal"))?;
-            let len = normal.norm();
-            if !len.is_finite() || len <= 1e-12 {
-                return Err(GraspError::ZeroNormal {
-                    field: format!("contacts[{i}].normal"),
-                });
-            }
+            let normal = unit(&normal).ok_or_else(|| GraspError::ZeroNormal {
+                field: format!("contacts[{i}].normal"),
+            })?;
             let mu_i = match c.mu {
                 Some(m) => friction(m, || format!("contacts[{i}].mu"))?,
                 None => mu,
             };
             contacts.push(Contact {
                 point,
-                normal: normal / len,
+                normal,
                 mu: mu_i,
             });
         }
         let edges = match self.edges {
             None => DEFAULT_EDGES,
-            Some(e) if e.is_finite() && e.fract() == 0.0 && (3.0..=4096.0).contains(&e) => {
+            Some(e) if e.is_finite() && e.fract() == 0.0 && (3.0..=MAX_EDGES as f64).contains(&e) => {
                 e as usize
             }
-            Some(e) => return Err(GraspError::TooFewEdges { value: e }),
+            Some(e) => return Err(GraspError::BadEdges { value: e }),
         };
         let torsion = match self.torsion {
             None => 0.0,
@@ -142,10 +228,31 @@ impl GraspSpec {
                 })
             }
         };
+        let per_contact = match model {
+            ContactModel::Frictionless => 1,
+            ContactModel::Hard => edges,
+            ContactModel::Soft { torsion } if torsion > 0.0 => 2 * edges,
+            ContactModel::Soft { .. } => edges,
+        };
+        let count = contacts.len().saturating_mul(per_contact);
+        if count > MAX_PRIMITIVE_WRENCHES {
+            return Err(GraspError::TooManyWrenches {
+                contacts: contacts.len(),
+                per_contact,
+                count,
+                limit: MAX_PRIMITIVE_WRENCHES,
+            });
+        }
         let center = match self.center {
-            Some(c) => finite3(c, || "center".into())?,
+            Some(c) => point3(c, || "center".into())?,
             None => contacts.iter().map(|c| c.point).sum::<Vector3<f64>>() / contacts.len() as f64,
         };
+        // The contact farthest from the center, and its distance.
+        let (far, arm) = contacts
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (i, (c.point - center).norm()))
+            .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
         let torque_scale = match self.torque_scale {
             Some(l) if !l.is_finite() => {
                 return Err(GraspError::NonFinite {
@@ -158,9 +265,22 @@ impl GraspSpec {
                     value: l,
                 })
             }
-            Some(l) => l,
+            Some(l) => {
+                check_scale(l, arm, far)?;
+                l
+            }
             None => default_torque_scale(&contacts, &center),
         };
+        if let ContactModel::Soft { torsion } = model {
+            if torsion / torque_scale > MAX_SCALE_RATIO {
+                return Err(GraspError::OutOfRange {
+                    field: "torsion".into(),
+                    reason: format!(
+                        "({torsion:e} m) is more than {MAX_SCALE_RATIO:e} times the torque scale {torque_scale:e} m"
+                    ),
+                });
+            }
+        }
         Ok(Grasp {
             contacts,
             mu,

@@ -45,6 +45,14 @@ fn tet_binary_stl() -> Vec<u8> {
     b
 }
 
+/// The tetrahedron as binary STL with one corner moved to 1e30 m.
+fn huge_stl() -> Vec<u8> {
+    let mut b = tet_binary_stl();
+    // Triangle 0's second corner (vertex 2 of the input), its x.
+    b[84 + 12 + 12..84 + 12 + 16].copy_from_slice(&1e30f32.to_le_bytes());
+    b
+}
+
 #[test]
 fn the_three_formats_give_the_same_tetrahedron() {
     let obj = load(&tmp("tet.obj", TET_OBJ.as_bytes())).unwrap();
@@ -120,7 +128,17 @@ fn bad_files_are_clear_errors() {
     let cases: Vec<(&str, Vec<u8>, &str)> = vec![
         ("empty.stl", vec![], "too short"),
         ("empty.obj", vec![], "no triangles"),
-        ("empty.ply", vec![], "PLY"),
+        ("empty.ply", vec![], "malformed PLY file: the file is empty"),
+        ("not_ply.ply", b"solid x\n".to_vec(), "does not begin with the line \"ply\""),
+        ("no_end.ply", b"ply\nformat ascii 1.0\nelement vertex 3\n".to_vec(), "no \"end_header\" line"),
+        ("bad_header.ply", b"ply\nformat ascii 1.0\nelement vertex 3\nproperty flaot x\nend_header\n".to_vec(), "header: Line 4"),
+        ("bad_number.obj", b"v 0 0 0\nv 1 0 x\nv 0 1 0\nf 1 2 3\n".to_vec(), "line 2: vertex coordinate \"x\" is not a number"),
+        ("short_vertex.obj", b"v 0 0 0\n# c\nv 1 0\nv 0 1 0\nf 1 2 3\n".to_vec(), "line 3: a vertex needs x y z"),
+        ("overflow.obj", b"v 0 0 0\nv 1 0 1e999\nv 0 1 0\nf 1 2 3\n".to_vec(), "line 2: non-finite vertex coordinate \"1e999\""),
+        ("zero_w.obj", b"v 0 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".to_vec(), "line 1: the vertex weight w is 0"),
+        ("two_corners.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n".to_vec(), "line 4: a face needs at least 3 corners, found 2"),
+        ("huge.obj", b"v 0 0 0\nv 1e154 0 0\nv 0 1e154 0\nv 0 0 1e154\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n".to_vec(), "vertex 1 has a coordinate of 1e154 m"),
+        ("huge_bin.stl", huge_stl(), "vertex 1 has a coordinate of 1.0000000150474662e30 m"),
         ("truncated.stl", tet_binary_stl()[..150].to_vec(), "truncated"),
         ("badindex.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n".to_vec(), "face 0 refers to vertex 9, but there are only 3"),
         ("nan.obj", b"v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".to_vec(), "non-finite"),
@@ -142,6 +160,8 @@ fn bad_files_are_clear_errors() {
         let text = e.expect_err(name).to_string();
         assert!(text.contains(name), "{name}: {text}");
         assert!(text.contains(want), "{name}: {text}");
+        // One line, and none of a parser's internal state.
+        assert!(!text.contains('\n') && !text.contains("ParseError"), "{name}: {text}");
     }
     // A binary STL header claiming 2^31 triangles (a 107 GB file) in 284 bytes.
     let mut lie = tet_binary_stl();
@@ -237,4 +257,65 @@ fn fuzz_corpus_seeds() {
         }
     }
     assert!(n >= 9);
+}
+
+/// OBJ texture coordinates, normals, polylines and points are not used, so
+/// their numbers are not held against the file; positions still are.
+#[test]
+fn obj_ignores_unused_records() {
+    let text = format!("{TET_OBJ}vt 0.5\nvn 0 0 x\nl 1 2 99\np 7\n");
+    let m = load(&tmp("extras.obj", text.as_bytes())).unwrap();
+    assert_eq!(m.faces.len(), 4);
+    assert!((mass::signed_volume(&m) - 1.0 / 6.0).abs() < 1e-15);
+}
+
+fn box_scaled(s: f64) -> feelgrasp::object::Mesh {
+    io::load(
+        "builtin:box",
+        &LoadOptions {
+            units: io::Units::Metres,
+            scale: s,
+        },
+    )
+    .unwrap()
+}
+
+/// A mesh a thousand times too large (a millimetre file read as metres)
+/// is analysed, with a warning that names `--units mm`; a graspable one has
+/// none. The built-in box is 0.1 x 0.06 x 0.04 m (diagonal 0.123 m).
+#[test]
+fn a_mesh_too_large_to_grasp_is_warned_about() {
+    use feelgrasp::object::check::{MeshWarning, GRASPABLE_DIAGONAL};
+    let a = analyze(&box_scaled(1000.0), &AnalyzeOptions::default()).unwrap();
+    assert_eq!(a.warnings.len(), 1);
+    let MeshWarning::TooLargeToGrasp { diagonal, limit, .. } = &a.warnings[0] else {
+        panic!("{:?}", a.warnings)
+    };
+    let exact = (0.1f64.powi(2) + 0.06f64.powi(2) + 0.04f64.powi(2)).sqrt() * 1000.0;
+    assert!((diagonal - exact).abs() < 1e-9, "{diagonal}");
+    assert_eq!(*limit, GRASPABLE_DIAGONAL);
+    let text = a.warnings[0].to_string();
+    assert!(text.contains("--units mm") && text.contains("builtin:box"), "{text}");
+    // Ten times the box (1.23 m across) is large but could be held.
+    let a = analyze(&box_scaled(10.0), &AnalyzeOptions::default()).unwrap();
+    assert!(a.warnings.is_empty(), "{:?}", a.warnings);
+    // The box itself has none.
+    let a = analyze(&box_scaled(1.0), &AnalyzeOptions::default()).unwrap();
+    assert!(a.warnings.is_empty());
+}
+
+/// A figure that overflows (the mass of a 10 000 km box at 1e300 kg/m^3)
+/// is an error naming it, not a null in the output.
+#[test]
+fn overflowing_figures_are_errors_naming_the_field() {
+    let opts = AnalyzeOptions {
+        density: 1e300,
+        ..Default::default()
+    };
+    let e = analyze(&box_scaled(1e8), &opts).unwrap_err().to_string();
+    assert!(e.contains("`mass` overflows") && e.contains("builtin:box"), "{e}");
+    // The same box at a real density is fine, with finite figures.
+    let a = analyze(&box_scaled(1e8), &AnalyzeOptions::default()).unwrap();
+    assert!((a.volume / (0.1 * 0.06 * 0.04 * 1e24) - 1.0).abs() < 1e-9);
+    assert!(a.inertia.iter().flatten().all(|x| x.is_finite()));
 }

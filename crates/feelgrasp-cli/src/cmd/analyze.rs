@@ -62,6 +62,9 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
     opts.sites.spacing = args.site_spacing;
     opts.sites.max_sites = args.max_sites;
     let analysis = object::analyze(&mesh, &opts).map_err(bad)?;
+    for w in &analysis.warnings {
+        eprintln!("feelgrasp: warning: {w}");
+    }
     let text = if args.json || args.output.is_some() {
         let mut s = serde_json::to_string_pretty(&analysis)?;
         s.push('\n');

@@ -164,7 +164,7 @@ pub(super) fn load(c: &HandChoice) -> anyhow::Result<Loaded> {
     if c.hand == "pamh" {
         let params = match &c.params {
             Some(p) => {
-                let text = std::fs::read_to_string(p)
+                let text = crate::input::read_json_file(p)
                     .map_err(|e| bad_input(format!("cannot read {}: {e}", p.display())))?;
                 PamhParams::from_json(&text).map_err(lib)?
             }
@@ -200,7 +200,7 @@ pub(super) fn load(c: &HandChoice) -> anyhow::Result<Loaded> {
     });
     let side = match side_path {
         Some(p) => {
-            let t = std::fs::read_to_string(&p)
+            let t = crate::input::read_json_file(&p)
                 .map_err(|e| bad_input(format!("cannot read {}: {e}", p.display())))?;
             Some(side_from_json(&t).map_err(lib)?)
         }

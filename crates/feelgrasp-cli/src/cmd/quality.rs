@@ -81,8 +81,10 @@ fn options(metrics: &Option<Vec<String>>) -> anyhow::Result<AnalysisOptions> {
     Ok(o)
 }
 
-/// Parses and validates one grasp; the error names the field.
+/// Parses and validates one grasp (a leading byte-order mark is dropped);
+/// the error names the field.
 fn parse(text: &str) -> Result<feelgrasp::Grasp, String> {
+    let text = crate::input::strip_bom(text);
     let spec: GraspSpec = serde_json::from_str(text).map_err(|e| e.to_string())?;
     spec.build().map_err(|e| e.to_string())
 }

@@ -144,6 +144,8 @@ pub struct Analysis {
     pub default_pose: Option<usize>,
     /// What the checks found and repaired.
     pub mesh_report: MeshReport,
+    /// Things to look at, e.g. a mesh too large to grasp ([`check::warnings`]).
+    pub warnings: Vec<check::MeshWarning>,
 }
 
 fn rows(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
@@ -256,7 +258,7 @@ pub fn analyze(mesh: &Mesh, opts: &AnalyzeOptions) -> Result<Analysis> {
     let site_list = sites::contact_sites(&mesh, &pts, &opts.sites);
     let poses = resting::resting_poses(&mesh, &com)?;
     let (lo, hi) = mesh.bounds();
-    Ok(Analysis {
+    let analysis = Analysis {
         name: mesh.name.clone(),
         volume: mp.volume,
         mass: mp.mass,
@@ -290,5 +292,8 @@ pub fn analyze(mesh: &Mesh, opts: &AnalyzeOptions) -> Result<Analysis> {
         default_pose: (!poses.is_empty()).then_some(0),
         resting_poses: poses,
         mesh_report: report,
-    })
+        warnings: check::warnings(&mesh),
+    };
+    check::finite_figures(&analysis)?;
+    Ok(analysis)
 }

@@ -16,6 +16,102 @@ use super::mass;
 use super::topology::{self, EdgeTable};
 use super::Mesh;
 
+/// The largest coordinate (m) the analysis accepts: a million kilometres,
+/// beyond any object in any unit mistake (a metre-sized object in
+/// nanometres), and small enough that the fifth powers of lengths in the
+/// inertia (and the cubes in the volume) stay far inside double precision.
+pub const MAX_COORDINATE: f64 = 1e9;
+
+/// The bounding-box diagonal (m) beyond which a mesh cannot be an object to
+/// grasp. The PAMH's fingers reach about 0.11 m from a palm of radius
+/// 0.05 m, so its widest grasp spans about 0.3 m, and the seed's payload
+/// limit of 3 pounds (1.36 kg) is a water-dense cube 0.11 m on a side; 2 m
+/// leaves room for long light objects and is still ten times the hand, while
+/// a millimetre file of anything over 2 mm read as metres exceeds it.
+pub const GRASPABLE_DIAGONAL: f64 = 2.0;
+
+/// Something about a mesh that is not an error but should be looked at.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum MeshWarning {
+    /// The mesh is larger than anything a hand can grasp: most likely a file
+    /// in millimetres (or centimetres) read as metres.
+    TooLargeToGrasp {
+        /// Bounding-box diagonal (m).
+        diagonal: f64,
+        /// [`GRASPABLE_DIAGONAL`] (m).
+        limit: f64,
+        /// The warning in words.
+        message: String,
+    },
+}
+
+impl std::fmt::Display for MeshWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            MeshWarning::TooLargeToGrasp { message, .. } => f.write_str(message),
+        }
+    }
+}
+
+/// The warnings about `mesh` (in metres): today, a mesh too large to grasp.
+pub fn warnings(mesh: &Mesh) -> Vec<MeshWarning> {
+    let diagonal = mesh.diagonal();
+    let mut out = Vec::new();
+    if diagonal > GRASPABLE_DIAGONAL {
+        out.push(MeshWarning::TooLargeToGrasp {
+            diagonal,
+            limit: GRASPABLE_DIAGONAL,
+            message: format!(
+                "{}: the mesh is {diagonal:.4} m across (bounding-box diagonal), more than the {GRASPABLE_DIAGONAL} m of any object a hand can grasp; if the file is in millimetres, read it with --units mm (or --units cm for centimetres)",
+                mesh.name
+            ),
+        });
+    }
+    out
+}
+
+/// Refuses a coordinate beyond [`MAX_COORDINATE`], naming the vertex.
+fn check_coordinates(mesh: &Mesh) -> Result<()> {
+    for (i, v) in mesh.vertices.iter().enumerate() {
+        if let Some(&x) = v.iter().find(|x| x.abs() > MAX_COORDINATE) {
+            return Err(ObjectError::OutOfRange {
+                file: mesh.name.clone(),
+                vertex: i,
+                value: x,
+                limit: MAX_COORDINATE,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Refuses an analysis whose volumetric figures overflowed (a huge density
+/// or mesh), naming the first such figure.
+pub fn finite_figures(a: &super::Analysis) -> Result<()> {
+    let figures: [(&'static str, bool); 8] = [
+        ("volume", a.volume.is_finite()),
+        ("mass", a.mass.is_finite()),
+        ("center_of_mass", a.center_of_mass.iter().all(|x| x.is_finite())),
+        ("inertia", a.inertia.iter().flatten().all(|x| x.is_finite())),
+        ("principal_moments", a.principal_moments.iter().all(|x| x.is_finite())),
+        ("surface_area", a.surface_area.is_finite()),
+        ("max_radius", a.max_radius.is_finite()),
+        (
+            "bounding_box",
+            a.bounding_box.iter().flatten().all(|x| x.is_finite()),
+        ),
+    ];
+    match figures.iter().find(|(_, ok)| !ok) {
+        Some((field, _)) => Err(ObjectError::Overflow {
+            file: a.name.clone(),
+            field,
+        }),
+        None => Ok(()),
+    }
+}
+
 /// What the checks found and what was repaired.
 #[derive(Debug, Clone, Serialize, PartialEq, Default)]
 pub struct MeshReport {
@@ -227,6 +323,7 @@ pub fn split_bow_ties(mesh: &mut Mesh) -> usize {
 /// exported meshes whose shared corners are bit-identical or nearly so).
 pub fn repair(mesh: &Mesh, weld_relative: f64) -> Result<(Mesh, MeshReport)> {
     mesh.validate()?;
+    check_coordinates(mesh)?;
     let mut report = MeshReport {
         input_vertices: mesh.vertices.len(),
         input_faces: mesh.faces.len(),

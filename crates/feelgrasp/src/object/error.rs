@@ -56,6 +56,26 @@ pub enum ObjectError {
         /// The offending value, as text.
         value: String,
     },
+    /// A vertex coordinate too large for the analysis.
+    #[error("{file}: vertex {vertex} has a coordinate of {value:e} m, beyond the {limit:e} m the analysis accepts (volumes and inertia take up to the fifth power of lengths and would overflow); are the units right (--units, --scale)?")]
+    OutOfRange {
+        /// The mesh.
+        file: String,
+        /// The vertex index.
+        vertex: usize,
+        /// The coordinate (m).
+        value: f64,
+        /// The limit (m).
+        limit: f64,
+    },
+    /// A figure of the analysis overflowed double precision.
+    #[error("{file}: `{field}` overflows double precision: the mesh (check --units and --scale) or the density is too large")]
+    Overflow {
+        /// The mesh.
+        file: String,
+        /// The figure, as named in the analysis.
+        field: &'static str,
+    },
     /// A face refers to a vertex that does not exist.
     #[error("{file}: face {face} refers to vertex {index}, but there are only {count} vertices")]
     BadIndex {

@@ -208,22 +208,32 @@ fn long_number(text: &[u8], max: usize) -> Option<usize> {
 /// Rewrites each face corner `v/vt/vn` of an OBJ file as the absolute
 /// vertex index `v` (relative indices resolved), since only positions are
 /// used; a corner that names no existing vertex is an error here rather
-/// than an arithmetic overflow inside the parser.
+/// than an arithmetic overflow inside the parser. Vertex lines are checked
+/// here too, so that a bad number is reported with its line.
 fn clean_obj_faces(name: &str, bytes: &[u8]) -> Result<Vec<u8>> {
     let mut out = Vec::with_capacity(bytes.len());
     let mut vertices: i64 = 0;
     let mut faces = 0usize;
     for (ln, line) in bytes.split(|&b| b == b'\n').enumerate() {
         let t = line.trim_ascii_start();
-        if t.starts_with(b"v ") || t.starts_with(b"v\t") {
+        let keyword = t.split(|b| b.is_ascii_whitespace()).next().unwrap_or(b"");
+        if keyword == b"v" {
+            check_obj_vertex(name, ln + 1, &t[1..])?;
             vertices += 1;
         }
-        if !(t.starts_with(b"f ") || t.starts_with(b"f\t")) {
+        if [&b"vt"[..], b"vn", b"l", b"p"].contains(&keyword) {
+            // Texture coordinates, normals, polylines and points are not
+            // used (faces keep only their vertex indices): not parsed.
+            out.push(b'\n');
+            continue;
+        }
+        if keyword != b"f" {
             out.extend_from_slice(line);
             out.push(b'\n');
             continue;
         }
         out.push(b'f');
+        let mut corners = 0;
         for corner in t[1..]
             .split(|b| b.is_ascii_whitespace())
             .filter(|c| !c.is_empty())
@@ -252,11 +262,54 @@ fn clean_obj_faces(name: &str, bytes: &[u8]) -> Result<Vec<u8>> {
             }
             out.push(b' ');
             out.extend_from_slice(abs.to_string().as_bytes());
+            corners += 1;
         }
         out.push(b'\n');
+        if corners < 3 {
+            return Err(parse_error(
+                name,
+                "OBJ",
+                format!(
+                    "line {}: a face needs at least 3 corners, found {corners}",
+                    ln + 1
+                ),
+            ));
+        }
         faces += 1;
     }
     Ok(out)
+}
+
+/// Checks the numbers of an OBJ vertex line (`x y z`, optionally a weight
+/// `w` or a colour `r g b`), so that a bad number is reported with its line.
+fn check_obj_vertex(name: &str, line: usize, rest: &[u8]) -> Result<()> {
+    let words: Vec<&[u8]> = rest
+        .split(|b| b.is_ascii_whitespace())
+        .filter(|w| !w.is_empty())
+        .collect();
+    let bad = |problem: String| parse_error(name, "OBJ", format!("line {line}: {problem}"));
+    for w in &words {
+        let text = String::from_utf8_lossy(w);
+        match text.parse::<f64>() {
+            Err(_) => return Err(bad(format!("vertex coordinate {text:?} is not a number"))),
+            Ok(x) if !x.is_finite() => {
+                return Err(bad(format!(
+                    "non-finite vertex coordinate {text:?} (NaN, infinite or beyond double precision)"
+                )))
+            }
+            Ok(_) => {}
+        }
+    }
+    match words.len() {
+        3 | 6 => Ok(()),
+        4 if String::from_utf8_lossy(words[3]).parse::<f64>() == Ok(0.0) => {
+            Err(bad("the vertex weight w is 0".into()))
+        }
+        4 => Ok(()),
+        n => Err(bad(format!(
+            "a vertex needs x y z (then optionally w, or r g b): found {n} numbers"
+        ))),
+    }
 }
 
 /// Parses an OBJ file (polygons are fan-triangulated; all objects merged).
