@@ -252,6 +252,13 @@ fn fuzz_corpus_seeds() {
             if name.contains("tet") {
                 let m = r.unwrap();
                 assert!((mass::signed_volume(&m) - 1.0 / 6.0).abs() < 1e-7, "{name}");
+            } else if name.contains("seed-huge-coordinate") {
+                // Parses, and the checks refuse it by its size.
+                let e = feelgrasp::object::check::repair(&r.unwrap(), 1e-9).unwrap_err();
+                assert!(e.to_string().contains("beyond the 1e9 m"), "{name}: {e}");
+            } else if name.contains("/seed-") {
+                // Each other seed is a file the loader must refuse.
+                assert!(r.is_err(), "{name}");
             }
             n += 1;
         }
