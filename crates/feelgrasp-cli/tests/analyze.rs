@@ -96,7 +96,8 @@ fn output_file_is_written_whole() {
 }
 
 fn tmp(name: &str, bytes: &[u8]) -> String {
-    let dir = std::env::temp_dir().join(format!("feelgrasp-cli-analyze-bad-{}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("feelgrasp-cli-analyze-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join(name);
     std::fs::write(&p, bytes).unwrap();
@@ -113,7 +114,10 @@ fn bad_numbers_exit_2_with_line_or_vertex() {
     let (code, out, err) = run(&[&huge, "--json"]);
     assert_eq!(code, 2);
     assert!(out.is_empty());
-    assert!(err.contains("huge.obj") && err.contains("vertex 1 has a coordinate of 1e154 m"), "{err}");
+    assert!(
+        err.contains("huge.obj") && err.contains("vertex 1 has a coordinate of 1e154 m"),
+        "{err}"
+    );
     let bad = tmp("bad.obj", b"v 0 0 0\nv 1 0 0,5\nv 0 1 0\nf 1 2 3\n");
     let (code, _, err) = run(&[&bad]);
     assert_eq!(code, 2);
@@ -121,14 +125,20 @@ fn bad_numbers_exit_2_with_line_or_vertex() {
     let empty = tmp("empty.ply", b"");
     let (code, _, err) = run(&[&empty]);
     assert_eq!(code, 2);
-    assert_eq!(err.trim(), format!("feelgrasp: {empty}: malformed PLY file: the file is empty"));
+    assert_eq!(
+        err.trim(),
+        format!("feelgrasp: {empty}: malformed PLY file: the file is empty")
+    );
 }
 
 #[test]
 fn a_mesh_too_large_to_grasp_warns_on_stderr_and_in_json() {
     let (code, out, err) = run(&["builtin:box", "--scale", "1000", "--json"]);
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("warning") && err.contains("--units mm"), "{err}");
+    assert!(
+        err.contains("warning") && err.contains("--units mm"),
+        "{err}"
+    );
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["warnings"][0]["kind"], "too_large_to_grasp");
     assert!(v["warnings"][0]["diagonal"].as_f64().unwrap() > 100.0);

@@ -35,7 +35,8 @@ fn with_bom(text: &[u8]) -> Vec<u8> {
     [BOM, text].concat()
 }
 
-const ANTIPODAL: &str = r#"{"contacts":[{"point":[1,0,0],"normal":[-1,0,0]},{"point":[-1,0,0],"normal":[1,0,0]}]}"#;
+const ANTIPODAL: &str =
+    r#"{"contacts":[{"point":[1,0,0],"normal":[-1,0,0]},{"point":[-1,0,0],"normal":[1,0,0]}]}"#;
 
 #[test]
 fn grasp_files_with_a_byte_order_mark_are_read() {

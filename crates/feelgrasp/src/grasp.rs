@@ -171,7 +171,7 @@ fn check_scale(l: f64, arm: f64, far: usize) -> Result<(), GraspError> {
         return Ok(());
     }
     let ratio = arm / l;
-    if ratio > MAX_SCALE_RATIO || ratio < 1.0 / MAX_SCALE_RATIO {
+    if !(1.0 / MAX_SCALE_RATIO..=MAX_SCALE_RATIO).contains(&ratio) {
         return Err(GraspError::OutOfRange {
             field: "torque_scale".into(),
             reason: format!(
@@ -209,7 +209,9 @@ impl GraspSpec {
         }
         let edges = match self.edges {
             None => DEFAULT_EDGES,
-            Some(e) if e.is_finite() && e.fract() == 0.0 && (3.0..=MAX_EDGES as f64).contains(&e) => {
+            Some(e)
+                if e.is_finite() && e.fract() == 0.0 && (3.0..=MAX_EDGES as f64).contains(&e) =>
+            {
                 e as usize
             }
             Some(e) => return Err(GraspError::BadEdges { value: e }),

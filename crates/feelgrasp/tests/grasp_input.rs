@@ -161,7 +161,10 @@ fn edges_message_states_the_bounds() {
     let mut s = tripod(1.0);
     s.edges = Some(1e9);
     let e = refusal(&s);
-    assert!(e.contains("from 3 to 64") && e.contains("1000000000"), "{e}");
+    assert!(
+        e.contains("from 3 to 64") && e.contains("1000000000"),
+        "{e}"
+    );
     s.edges = Some(MAX_EDGES as f64);
     assert_eq!(s.build().unwrap().edges, 64);
     s.edges = Some(MAX_EDGES as f64 + 1.0);
@@ -173,7 +176,9 @@ fn edges_message_states_the_bounds() {
 #[test]
 fn primitive_wrench_count_is_bounded() {
     let many = |n: usize, model: &str, edges: f64| GraspSpec {
-        contacts: (0..n).map(|i| contact([i as f64 * 1e-3, 0.0, 0.0], [0.0, 0.0, 1.0])).collect(),
+        contacts: (0..n)
+            .map(|i| contact([i as f64 * 1e-3, 0.0, 0.0], [0.0, 0.0, 1.0]))
+            .collect(),
         edges: Some(edges),
         model: Some(model.into()),
         torsion: Some(0.01),
@@ -182,11 +187,16 @@ fn primitive_wrench_count_is_bounded() {
     let per = MAX_PRIMITIVE_WRENCHES / 8;
     assert!(many(per, "hard", 8.0).build().is_ok());
     let e = refusal(&many(per + 1, "hard", 8.0));
-    assert!(e.contains("fields `contacts` and `edges`") && e.contains("2056"), "{e}");
+    assert!(
+        e.contains("fields `contacts` and `edges`") && e.contains("2056"),
+        "{e}"
+    );
     // Soft fingers with torsion have two wrenches per edge.
     assert!(many(per / 2, "soft", 8.0).build().is_ok());
     assert!(refusal(&many(per / 2 + 1, "soft", 8.0)).contains("2064"));
-    assert!(many(MAX_PRIMITIVE_WRENCHES, "frictionless", 8.0).build().is_ok());
+    assert!(many(MAX_PRIMITIVE_WRENCHES, "frictionless", 8.0)
+        .build()
+        .is_ok());
 }
 
 /// Friction and the torque scale out of all proportion are refused, naming
@@ -203,7 +213,10 @@ fn friction_and_torque_scale_out_of_scale_are_refused() {
         let mut s = tripod(1.0);
         s.torque_scale = Some(l);
         let e = refusal(&s);
-        assert!(e.contains("field `torque_scale`") && e.contains("].point lies"), "{e}");
+        assert!(
+            e.contains("field `torque_scale`") && e.contains("].point lies"),
+            "{e}"
+        );
     }
     let mut s = tripod(1.0);
     s.torque_scale = Some(1e-5);

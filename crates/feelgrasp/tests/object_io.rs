@@ -161,7 +161,10 @@ fn bad_files_are_clear_errors() {
         assert!(text.contains(name), "{name}: {text}");
         assert!(text.contains(want), "{name}: {text}");
         // One line, and none of a parser's internal state.
-        assert!(!text.contains('\n') && !text.contains("ParseError"), "{name}: {text}");
+        assert!(
+            !text.contains('\n') && !text.contains("ParseError"),
+            "{name}: {text}"
+        );
     }
     // A binary STL header claiming 2^31 triangles (a 107 GB file) in 284 bytes.
     let mut lie = tet_binary_stl();
@@ -295,14 +298,20 @@ fn a_mesh_too_large_to_grasp_is_warned_about() {
     use feelgrasp::object::check::{MeshWarning, GRASPABLE_DIAGONAL};
     let a = analyze(&box_scaled(1000.0), &AnalyzeOptions::default()).unwrap();
     assert_eq!(a.warnings.len(), 1);
-    let MeshWarning::TooLargeToGrasp { diagonal, limit, .. } = &a.warnings[0] else {
+    let MeshWarning::TooLargeToGrasp {
+        diagonal, limit, ..
+    } = &a.warnings[0]
+    else {
         panic!("{:?}", a.warnings)
     };
     let exact = (0.1f64.powi(2) + 0.06f64.powi(2) + 0.04f64.powi(2)).sqrt() * 1000.0;
     assert!((diagonal - exact).abs() < 1e-9, "{diagonal}");
     assert_eq!(*limit, GRASPABLE_DIAGONAL);
     let text = a.warnings[0].to_string();
-    assert!(text.contains("--units mm") && text.contains("builtin:box"), "{text}");
+    assert!(
+        text.contains("--units mm") && text.contains("builtin:box"),
+        "{text}"
+    );
     // Ten times the box (1.23 m across) is large but could be held.
     let a = analyze(&box_scaled(10.0), &AnalyzeOptions::default()).unwrap();
     assert!(a.warnings.is_empty(), "{:?}", a.warnings);
@@ -320,7 +329,10 @@ fn overflowing_figures_are_errors_naming_the_field() {
         ..Default::default()
     };
     let e = analyze(&box_scaled(1e8), &opts).unwrap_err().to_string();
-    assert!(e.contains("`mass` overflows") && e.contains("builtin:box"), "{e}");
+    assert!(
+        e.contains("`mass` overflows") && e.contains("builtin:box"),
+        "{e}"
+    );
     // The same box at a real density is fine, with finite figures.
     let a = analyze(&box_scaled(1e8), &AnalyzeOptions::default()).unwrap();
     assert!((a.volume / (0.1 * 0.06 * 0.04 * 1e24) - 1.0).abs() < 1e-9);

@@ -199,9 +199,30 @@ fn multi_megabyte_ply_files_load_whole() {
     let quad = prism(sides, rings, r, h, true);
     let exact = prism_volume(sides, r, h);
     let layouts = [
-        ("bin_plain", "binary_little_endian", false, false, false, false),
-        ("bin_normals_colours", "binary_little_endian", false, true, true, true),
-        ("bin_be_double", "binary_big_endian", true, true, false, false),
+        (
+            "bin_plain",
+            "binary_little_endian",
+            false,
+            false,
+            false,
+            false,
+        ),
+        (
+            "bin_normals_colours",
+            "binary_little_endian",
+            false,
+            true,
+            true,
+            true,
+        ),
+        (
+            "bin_be_double",
+            "binary_big_endian",
+            true,
+            true,
+            false,
+            false,
+        ),
         ("ascii_plain", "ascii", false, false, false, false),
         ("ascii_normals_colours", "ascii", false, true, true, true),
         ("ascii_double_quads", "ascii", true, false, true, false),
@@ -222,7 +243,11 @@ fn multi_megabyte_ply_files_load_whole() {
         let mesh = io::load(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(mesh.vertices.len(), m.vertices.len(), "{name}");
         // Quads are fanned into two triangles each.
-        assert_eq!(mesh.faces.len(), 2 * (rings - 1) * sides + 2 * sides, "{name}");
+        assert_eq!(
+            mesh.faces.len(),
+            2 * (rings - 1) * sides + 2 * sides,
+            "{name}"
+        );
         // The last vertex written is the top centre, exactly (0, 0, h) as
         // stored (h rounded to float when the file holds floats).
         let top = mesh.vertices[mesh.vertices.len() - 1];
@@ -232,10 +257,7 @@ fn multi_megabyte_ply_files_load_whole() {
         // relative, which bounds the volume's error by about 2e-7.
         let v = mass::signed_volume(&mesh);
         let tol = if double { 1e-12 } else { 1e-6 };
-        assert!(
-            ((v - exact) / exact).abs() < tol,
-            "{name}: {v} vs {exact}"
-        );
+        assert!(((v - exact) / exact).abs() < tol, "{name}: {v} vs {exact}");
         let (_, report) = check::repair(&mesh, 1e-9).unwrap();
         assert!(report.closed, "{name}");
         assert_eq!(report.components, 1, "{name}");
@@ -256,9 +278,15 @@ fn truncated_large_ply_is_refused_with_the_real_size() {
         face_extra: false,
     };
     let bytes = write_ply(&m, layout);
-    let header = bytes.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
+    let header = bytes
+        .windows(11)
+        .position(|w| w == b"end_header\n")
+        .unwrap()
+        + 11;
     let cut = header + 12 * 28; // only 12 of the 25 622 vertex records
-    let e = io::parse("cut.ply", &bytes[..cut], Format::Ply).unwrap_err().to_string();
+    let e = io::parse("cut.ply", &bytes[..cut], Format::Ply)
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("25622 \"vertex\" elements") && e.contains(&format!("{} bytes", cut - header)),
         "{e}"
@@ -266,7 +294,9 @@ fn truncated_large_ply_is_refused_with_the_real_size() {
     // All vertices, faces cut: the faces' minimum (1 + 12 bytes each) does
     // not fit in what is left.
     let cut = header + 25622 * 28 + 100 * 13;
-    let e = io::parse("cut.ply", &bytes[..cut], Format::Ply).unwrap_err().to_string();
+    let e = io::parse("cut.ply", &bytes[..cut], Format::Ply)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("\"face\" elements"), "{e}");
     // ASCII: one line per element; a lie by one line is caught.
     let ascii = write_ply(
@@ -282,8 +312,13 @@ fn truncated_large_ply_is_refused_with_the_real_size() {
         &format!("element face {}", m.faces.len() + 1),
         1,
     );
-    let e = io::parse("lie.ply", lied.as_bytes(), Format::Ply).unwrap_err().to_string();
-    assert!(e.contains(&format!("{} \"face\" elements", m.faces.len() + 1)), "{e}");
+    let e = io::parse("lie.ply", lied.as_bytes(), Format::Ply)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains(&format!("{} \"face\" elements", m.faces.len() + 1)),
+        "{e}"
+    );
     assert!(io::parse("ok.ply", text.as_bytes(), Format::Ply).is_ok());
 }
 

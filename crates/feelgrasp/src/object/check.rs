@@ -93,9 +93,15 @@ pub fn finite_figures(a: &super::Analysis) -> Result<()> {
     let figures: [(&'static str, bool); 8] = [
         ("volume", a.volume.is_finite()),
         ("mass", a.mass.is_finite()),
-        ("center_of_mass", a.center_of_mass.iter().all(|x| x.is_finite())),
+        (
+            "center_of_mass",
+            a.center_of_mass.iter().all(|x| x.is_finite()),
+        ),
         ("inertia", a.inertia.iter().flatten().all(|x| x.is_finite())),
-        ("principal_moments", a.principal_moments.iter().all(|x| x.is_finite())),
+        (
+            "principal_moments",
+            a.principal_moments.iter().all(|x| x.is_finite()),
+        ),
         ("surface_area", a.surface_area.is_finite()),
         ("max_radius", a.max_radius.is_finite()),
         (

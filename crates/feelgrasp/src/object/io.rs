@@ -292,11 +292,9 @@ fn check_obj_vertex(name: &str, line: usize, rest: &[u8]) -> Result<()> {
         let text = String::from_utf8_lossy(w);
         match text.parse::<f64>() {
             Err(_) => return Err(bad(format!("vertex coordinate {text:?} is not a number"))),
-            Ok(x) if !x.is_finite() => {
-                return Err(bad(format!(
-                    "non-finite vertex coordinate {text:?} (NaN, infinite or beyond double precision)"
-                )))
-            }
+            Ok(x) if !x.is_finite() => return Err(bad(format!(
+                "non-finite vertex coordinate {text:?} (NaN, infinite or beyond double precision)"
+            ))),
             Ok(_) => {}
         }
     }
