@@ -241,6 +241,8 @@ fn multi_megabyte_ply_files_load_whole() {
         assert!(bytes.len() > 2_000_000, "{name}: {} bytes", bytes.len());
         let path = tmp(&format!("{name}.ply"), &bytes);
         let mesh = io::load(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+        // Several megabytes each: not left behind.
+        std::fs::remove_file(&path).unwrap();
         assert_eq!(mesh.vertices.len(), m.vertices.len(), "{name}");
         // Quads are fanned into two triangles each.
         assert_eq!(
