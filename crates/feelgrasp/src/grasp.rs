@@ -22,8 +22,8 @@ pub const MAX_EDGES: usize = 64;
 
 /// The most primitive wrenches (contacts times wrenches per contact) a grasp
 /// description may make. Measured on 2048 wrenches (32 contacts x 64 edges,
-/// or 256 x 8), the full analysis takes about 20 s and 0.8 GB; at 19 200
-/// (300 x 64) it ran out of 13 GB.
+/// or 256 x 8), the full analysis took 19 to 28 s and up to 0.8 GB; at 19 200
+/// (300 x 64) it had used 13 GB and not finished after five minutes.
 pub const MAX_PRIMITIVE_WRENCHES: usize = 2048;
 
 /// The largest coordinate (m) of a contact point or center. A million
