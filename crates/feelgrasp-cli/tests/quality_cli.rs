@@ -393,3 +393,43 @@ fn a_bad_time_limit_exits_2() {
         assert!(stderr(&o).contains("--time-limit"), "{}", stderr(&o));
     }
 }
+
+/// A thousand contacts (issue: `volume_l1` ran past 60 s and 5 GB) come back
+/// from the command line with every figure either exact or bounded and named
+/// in `errors`, and exit code 0.
+#[test]
+fn a_thousand_contacts_return_bounded_figures() {
+    // Contacts on the unit sphere along a Fibonacci spiral, pointing inward.
+    let n = 1000;
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let contacts: Vec<serde_json::Value> = (0..n)
+        .map(|i| {
+            let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+            let r = (1.0 - z * z).sqrt();
+            let t = golden * i as f64;
+            let p = [r * t.cos(), r * t.sin(), z];
+            serde_json::json!({"point": p, "normal": [-p[0], -p[1], -p[2]]})
+        })
+        .collect();
+    let grasp = serde_json::json!({"contacts": contacts, "mu": 0.5}).to_string();
+    let o = run(&["quality", "-", "--json"], Some(&grasp));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    // Computed exactly; a ball of radius epsilon in the hull has its force
+    // slice inside the primitive forces' ball, of radius sqrt(1 + mu^2).
+    let eps = v["epsilon_l1"].as_f64().expect("epsilon L1 is exact");
+    assert!(eps > 0.0 && eps < 1.25f64.sqrt(), "{eps}");
+    // The whole hull of 8 000 wrenches is past its limits: null, with bounds
+    // that bracket a positive volume and an error naming the figure.
+    assert!(v["volume_l1"].is_null(), "{}", v["volume_l1"]);
+    let bounds = v["volume_l1_bounds"].as_array().expect("bounds");
+    let (lo, hi) = (bounds[0].as_f64().unwrap(), bounds[1].as_f64().unwrap());
+    assert!(0.0 < lo && lo <= hi, "{lo} {hi}");
+    let errors = v["errors"].as_array().expect("errors");
+    assert!(
+        errors
+            .iter()
+            .any(|e| e.as_str().is_some_and(|s| s.starts_with("volume_l1"))),
+        "{errors:?}"
+    );
+}

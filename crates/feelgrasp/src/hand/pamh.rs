@@ -63,6 +63,8 @@ impl PamhParams {
 
     /// Parses and checks a parameter file's text; errors name the field.
     pub fn from_json(text: &str) -> Result<Self> {
+        // A leading byte-order mark, which some editors write, is skipped.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let p: PamhParams = serde_json::from_str(text)
             .map_err(|e| super::error::json_error("PAMH parameters", text, &e))?;
         p.validate()?;

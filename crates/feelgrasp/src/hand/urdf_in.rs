@@ -564,8 +564,9 @@ fn merge_capsules(shapes: Vec<Shape>) -> Vec<Shape> {
     out
 }
 
-/// Parses a side file (JSON).
+/// Parses a side file (JSON); a leading byte-order mark is skipped.
 pub fn side_from_json(text: &str) -> Result<SideFile> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     serde_json::from_str(text).map_err(|e| super::error::json_error("side file", text, &e))
 }
 

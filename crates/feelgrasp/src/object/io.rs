@@ -6,16 +6,17 @@
 //! header's element counts must fit in the bytes (or lines) that follow, so
 //! a 2 GB claim in a small file is an error, not an allocation.
 
-use std::io::{BufRead, BufReader, Cursor, Read};
+use std::io::{BufReader, Cursor, Read};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use nalgebra::Vector3;
-use ply_rs_bw::parser::Parser;
-use ply_rs_bw::ply::{DefaultElement, Encoding, Property, PropertyType, ScalarType};
 
 use super::builtins;
 use super::error::{invalid, ObjectError, Result};
 use super::Mesh;
+
+mod ply;
+pub use ply::parse_ply;
 
 /// The largest file the loader reads (1 GiB).
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
@@ -208,22 +209,32 @@ fn long_number(text: &[u8], max: usize) -> Option<usize> {
 /// Rewrites each face corner `v/vt/vn` of an OBJ file as the absolute
 /// vertex index `v` (relative indices resolved), since only positions are
 /// used; a corner that names no existing vertex is an error here rather
-/// than an arithmetic overflow inside the parser.
+/// than an arithmetic overflow inside the parser. Vertex lines are checked
+/// here too, so that a bad number is reported with its line.
 fn clean_obj_faces(name: &str, bytes: &[u8]) -> Result<Vec<u8>> {
     let mut out = Vec::with_capacity(bytes.len());
     let mut vertices: i64 = 0;
     let mut faces = 0usize;
     for (ln, line) in bytes.split(|&b| b == b'\n').enumerate() {
         let t = line.trim_ascii_start();
-        if t.starts_with(b"v ") || t.starts_with(b"v\t") {
+        let keyword = t.split(|b| b.is_ascii_whitespace()).next().unwrap_or(b"");
+        if keyword == b"v" {
+            check_obj_vertex(name, ln + 1, &t[1..])?;
             vertices += 1;
         }
-        if !(t.starts_with(b"f ") || t.starts_with(b"f\t")) {
+        if [&b"vt"[..], b"vn", b"l", b"p"].contains(&keyword) {
+            // Texture coordinates, normals, polylines and points are not
+            // used (faces keep only their vertex indices): not parsed.
+            out.push(b'\n');
+            continue;
+        }
+        if keyword != b"f" {
             out.extend_from_slice(line);
             out.push(b'\n');
             continue;
         }
         out.push(b'f');
+        let mut corners = 0;
         for corner in t[1..]
             .split(|b| b.is_ascii_whitespace())
             .filter(|c| !c.is_empty())
@@ -252,11 +263,54 @@ fn clean_obj_faces(name: &str, bytes: &[u8]) -> Result<Vec<u8>> {
             }
             out.push(b' ');
             out.extend_from_slice(abs.to_string().as_bytes());
+            corners += 1;
         }
         out.push(b'\n');
+        if corners < 3 {
+            return Err(parse_error(
+                name,
+                "OBJ",
+                format!(
+                    "line {}: a face needs at least 3 corners, found {corners}",
+                    ln + 1
+                ),
+            ));
+        }
         faces += 1;
     }
     Ok(out)
+}
+
+/// Checks the numbers of an OBJ vertex line (`x y z`, optionally a weight
+/// `w` or a colour `r g b`), so that a bad number is reported with its line.
+fn check_obj_vertex(name: &str, line: usize, rest: &[u8]) -> Result<()> {
+    let words: Vec<&[u8]> = rest
+        .split(|b| b.is_ascii_whitespace())
+        .filter(|w| !w.is_empty())
+        .collect();
+    let bad = |problem: String| parse_error(name, "OBJ", format!("line {line}: {problem}"));
+    for w in &words {
+        let text = String::from_utf8_lossy(w);
+        match text.parse::<f64>() {
+            Err(_) => return Err(bad(format!("vertex coordinate {text:?} is not a number"))),
+            Ok(x) if !x.is_finite() => {
+                return Err(bad(format!(
+                "non-finite vertex coordinate {text:?} (NaN, infinite or beyond double precision)"
+            )))
+            }
+            Ok(_) => {}
+        }
+    }
+    match words.len() {
+        3 | 6 => Ok(()),
+        4 if String::from_utf8_lossy(words[3]).parse::<f64>() == Ok(0.0) => {
+            Err(bad("the vertex weight w is 0".into()))
+        }
+        4 => Ok(()),
+        n => Err(bad(format!(
+            "a vertex needs x y z (then optionally w, or r g b): found {n} numbers"
+        ))),
+    }
 }
 
 /// Parses an OBJ file (polygons are fan-triangulated; all objects merged).
@@ -374,152 +428,6 @@ pub fn parse_stl(name: &str, bytes: &[u8]) -> Result<Mesh> {
             vertices.push(Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64));
         }
         faces.push([base, base + 1, base + 2]);
-    }
-    Mesh::new(name, vertices, faces)
-}
-
-fn scalar_size(t: &ScalarType) -> u64 {
-    match t {
-        ScalarType::Char | ScalarType::UChar => 1,
-        ScalarType::Short | ScalarType::UShort => 2,
-        ScalarType::Int | ScalarType::UInt | ScalarType::Float => 4,
-        ScalarType::Double => 8,
-    }
-}
-
-fn as_f64(p: &Property) -> Option<f64> {
-    Some(match *p {
-        Property::Char(x) => x as f64,
-        Property::UChar(x) => x as f64,
-        Property::Short(x) => x as f64,
-        Property::UShort(x) => x as f64,
-        Property::Int(x) => x as f64,
-        Property::UInt(x) => x as f64,
-        Property::Float(x) => x as f64,
-        Property::Double(x) => x,
-        _ => return None,
-    })
-}
-
-fn as_index_list(p: &Property) -> Option<Vec<i64>> {
-    Some(match p {
-        Property::ListChar(v) => v.iter().map(|&x| x as i64).collect(),
-        Property::ListUChar(v) => v.iter().map(|&x| x as i64).collect(),
-        Property::ListShort(v) => v.iter().map(|&x| x as i64).collect(),
-        Property::ListUShort(v) => v.iter().map(|&x| x as i64).collect(),
-        Property::ListInt(v) => v.iter().map(|&x| x as i64).collect(),
-        Property::ListUInt(v) => v.iter().map(|&x| x as i64).collect(),
-        _ => return None,
-    })
-}
-
-/// Parses a PLY file (ASCII or binary): the `vertex` element's `x y z` and
-/// the `face` element's `vertex_indices` (or `vertex_index`) lists,
-/// fan-triangulated.
-pub fn parse_ply(name: &str, bytes: &[u8]) -> Result<Mesh> {
-    // Header numbers beyond u64 make the header parser fail hard.
-    let header_end = bytes
-        .windows(10)
-        .position(|w| w == b"end_header")
-        .unwrap_or(bytes.len());
-    if long_number(&bytes[..header_end], 18).is_some() {
-        return Err(parse_error(name, "PLY", "header: a number is too large"));
-    }
-    let parser = Parser::<DefaultElement>::new();
-    let mut reader = BufReader::new(Cursor::new(bytes));
-    let header = parser
-        .read_header(&mut reader)
-        .map_err(|e| parse_error(name, "PLY", format!("header: {e}")))?;
-    // The bytes left after the header bound what the payload can hold.
-    let consumed = bytes.len() - reader.fill_buf().map(|b| b.len()).unwrap_or(0);
-    let rest = &bytes[consumed.min(bytes.len())..];
-    let lines = rest
-        .split(|&b| b == b'\n')
-        .filter(|l| !l.is_empty())
-        .count() as u64;
-    for (ename, e) in &header.elements {
-        let count = e.count as u64;
-        if e.properties.is_empty() {
-            if count > 0 {
-                return Err(parse_error(
-                    name,
-                    "PLY",
-                    format!("element {ename:?} has {count} entries but no properties"),
-                ));
-            }
-            continue;
-        }
-        let fits = match header.encoding {
-            Encoding::Ascii => count <= lines,
-            _ => {
-                let min: u64 = e
-                    .properties
-                    .values()
-                    .map(|p| match &p.data_type {
-                        PropertyType::Scalar(s) => scalar_size(s),
-                        PropertyType::List(i, _) => scalar_size(i),
-                    })
-                    .sum();
-                count.saturating_mul(min) <= rest.len() as u64
-            }
-        };
-        if !fits {
-            return Err(parse_error(
-                name,
-                "PLY",
-                format!(
-                    "header declares {count} {ename:?} elements, more than the {} bytes after the header can hold",
-                    rest.len()
-                ),
-            ));
-        }
-    }
-    let payload = parser
-        .read_payload(&mut reader, &header)
-        .map_err(|e| parse_error(name, "PLY", format!("payload: {e}")))?;
-    let verts = payload
-        .get("vertex")
-        .ok_or_else(|| parse_error(name, "PLY", "no \"vertex\" element"))?;
-    let mut vertices = Vec::with_capacity(verts.len());
-    for (i, v) in verts.iter().enumerate() {
-        let get = |k: &str| {
-            v.get(k)
-                .and_then(as_f64)
-                .ok_or_else(|| parse_error(name, "PLY", format!("vertex {i} has no numeric {k:?}")))
-        };
-        vertices.push(Vector3::new(get("x")?, get("y")?, get("z")?));
-    }
-    let mut faces = Vec::new();
-    if let Some(fs) = payload.get("face") {
-        for (i, f) in fs.iter().enumerate() {
-            let list = f
-                .get("vertex_indices")
-                .or_else(|| f.get("vertex_index"))
-                .and_then(as_index_list)
-                .ok_or_else(|| {
-                    parse_error(name, "PLY", format!("face {i} has no vertex_indices list"))
-                })?;
-            if list.len() < 3 {
-                return Err(parse_error(
-                    name,
-                    "PLY",
-                    format!("face {i} has {} corners (at least 3 needed)", list.len()),
-                ));
-            }
-            for &x in &list {
-                if x < 0 || x as usize >= vertices.len() {
-                    return Err(ObjectError::BadIndex {
-                        file: name.to_string(),
-                        face: i,
-                        index: x as u64,
-                        count: vertices.len(),
-                    });
-                }
-            }
-            for k in 1..list.len() - 1 {
-                faces.push([list[0] as u32, list[k] as u32, list[k + 1] as u32]);
-            }
-        }
     }
     Mesh::new(name, vertices, faces)
 }
