@@ -424,18 +424,73 @@ pub fn three_contact_refutes(contacts: &[Contact], edges: usize) -> bool {
     )
 }
 
-/// The contact forces `f_i` of the internal force of largest margin (each
-/// strictly inside its cone up to rounding; net wrench zero), or the
-/// answer when there is none: [`ThreeContact::PlaneMissesCone`],
+/// The contact forces `f_i` of the internal force of largest margin, or
+/// the answer when there is none: [`ThreeContact::PlaneMissesCone`],
 /// [`ThreeContact::NoInternalForce`] or [`ThreeContact::Undecided`].
+///
+/// The forces are returned only once checked from first principles (see
+/// [`confirms_internal_forces`]): net force and net moment zero, and each
+/// force strictly inside every side of its pyramid. Near the boundary of
+/// closure the nearest-point search can stop at a tiny iterate that is not
+/// strictly feasible; such forces are not returned ([`ThreeContact::Undecided`]).
 pub fn three_contact_internal_forces(
     contacts: &[Contact],
     edges: usize,
 ) -> Result<[V3; 3], ThreeContact> {
     match internal_force(contacts, edges, true) {
         Stage::Answer(answer) => Err(answer),
-        Stage::Feasible { t, .. } => Ok(contact_forces(contacts, &t)),
+        Stage::Feasible { t, .. } => {
+            let forces = contact_forces(contacts, &t);
+            if confirms_internal_forces(contacts, &forces, edges) {
+                Ok(forces)
+            } else {
+                Err(ThreeContact::Undecided)
+            }
+        }
     }
+}
+
+/// Relative tolerance of the net wrench, and smallest relative distance
+/// inside a pyramid side, that [`confirms_internal_forces`] accepts.
+const CONFIRM_TOL: f64 = 1e-10;
+
+/// Whether `forces` are an internal force of `contacts` that squeezes every
+/// contact strictly inside its pyramid of `edges` edges, checked without the
+/// wedge construction: `|sum f_i|` and `|sum (p_i - c) x f_i|` (about the
+/// centroid `c`) at most [`CONFIRM_TOL`] times the largest force (times the
+/// largest `|p_i - c|`), and each force at a distance of more than
+/// `CONFIRM_TOL` times the largest force inside every side of its pyramid,
+/// the side through edges `e_k, e_k+1` (DESIGN conventions) having inward
+/// normal `e_k x e_k+1`.
+pub fn confirms_internal_forces(contacts: &[Contact], forces: &[V3; 3], edges: usize) -> bool {
+    if contacts.len() != 3 || edges < 3 {
+        return false;
+    }
+    let scale = forces.iter().map(|f| f.norm()).fold(0.0, f64::max);
+    if !(scale.is_finite() && scale > 0.0) {
+        return false;
+    }
+    let centroid: V3 = contacts.iter().map(|c| c.point).sum::<V3>() / 3.0;
+    let reach = contacts
+        .iter()
+        .map(|c| (c.point - centroid).norm())
+        .fold(0.0, f64::max);
+    let net: V3 = forces.iter().sum();
+    let moment: V3 = contacts
+        .iter()
+        .zip(forces)
+        .map(|(c, f)| (c.point - centroid).cross(f))
+        .sum();
+    if !(net.norm() <= CONFIRM_TOL * scale && moment.norm() <= CONFIRM_TOL * scale * reach) {
+        return false;
+    }
+    contacts.iter().zip(forces).all(|(c, f)| {
+        let e = super::friction::cone_edges(&c.normal, c.mu, edges);
+        (0..edges).all(|k| {
+            let side = e[k].cross(&e[(k + 1) % edges]);
+            side.dot(f) > CONFIRM_TOL * scale * side.norm()
+        })
+    })
 }
 
 /// `f_i = t[s.0] (p_a - p_i) + t[s.1] (p_b - p_i)` for each contact.

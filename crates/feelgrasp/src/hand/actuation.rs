@@ -59,9 +59,76 @@ impl Actuator {
         self.lead_angle.tan() / (self.lead_angle + self.friction_angle).tan()
     }
 
-    /// Whether the load cannot back-drive the screw (friction angle >= lead angle).
+    /// Whether the load cannot back-drive the screw: friction angle >= lead
+    /// angle, Shigley's condition `pi f d_m >= l` (Budynas and Nisbett,
+    /// *Shigley's Mechanical Engineering Design*, 10th ed., sec. 8-2, eq. 8-3,
+    /// `f = tan(friction)`, `l / (pi d_m) = tan(lead)`).
     pub fn self_locking(&self) -> bool {
         self.friction_angle >= self.lead_angle
+    }
+
+    /// Efficiency when the load drives the motor (back-driving):
+    /// `tan(lead - friction) / tan(lead)`, from Shigley's torque to lower a
+    /// load, `T_L = (F d_m / 2) tan(friction - lead)` (eq. 8-2). Zero or
+    /// negative when the screw is self-locking.
+    pub fn back_efficiency(&self) -> f64 {
+        (self.lead_angle - self.friction_angle).tan() / self.lead_angle.tan()
+    }
+
+    /// The rod torques, counted against a joint load `load`, at which the
+    /// screw stands still under it: from `ratio |load| eta_b` (below it the
+    /// load turns the screw back; Shigley's `-T_L`) to `ratio |load| / eta`
+    /// (above it the motor turns the screw against the load; Shigley's
+    /// `T_R`, eq. 8-1). The load `tau` stands for Shigley's axial load through
+    /// `F l / (2 pi) = ratio |tau|`, the torque of a lossless screw. A
+    /// self-locking screw's band contains zero: it holds with the motor off.
+    pub fn holding_band(&self, load: f64) -> (f64, f64) {
+        let l = self.ratio * load.abs();
+        (l * self.back_efficiency(), l / self.efficiency())
+    }
+
+    /// What the drive does with the rod torque `rod_torque` under the joint
+    /// torque `load` the outside applies (e.g. `-J^T f` of a contact force
+    /// pushing the finger back), quasi-statically with a massless rod:
+    ///
+    /// - no load: the motor drives, joint torque `u eta / ratio`;
+    /// - the rod torque against the load inside [`holding_band`](Self::holding_band):
+    ///   the thread friction holds, joint torque `-load`;
+    /// - above the band: the motor drives against the load, `u eta / ratio`;
+    /// - below it, the motor still pushing against the load: the load
+    ///   back-drives the screw, which brakes with `u / (ratio eta_b)`
+    ///   (Shigley's lowering torque solved for the nut's force);
+    /// - below it, the motor pushing with the load: the motor drives,
+    ///   `u eta / ratio`.
+    ///
+    /// A zero rod torque (a position servo at its target) thus holds a load
+    /// exactly when the screw is self-locking: the thread friction alone.
+    pub fn respond(&self, rod_torque: f64, load: f64) -> DriveResponse {
+        let forward = rod_torque * self.efficiency() / self.ratio;
+        if load == 0.0 {
+            return DriveResponse {
+                state: DriveState::Driving,
+                joint_torque: forward,
+            };
+        }
+        // The rod torque's component against the load.
+        let against = -load.signum() * rod_torque;
+        let (low, high) = self.holding_band(load);
+        let (state, joint_torque) = if against > high {
+            (DriveState::Driving, forward)
+        } else if against >= low {
+            (DriveState::Holding, -load)
+        } else if against >= 0.0 {
+            // low > against >= 0, so eta_b > 0: not self-locking.
+            let braking = rod_torque / (self.ratio * self.back_efficiency());
+            (DriveState::BackDriven, braking)
+        } else {
+            (DriveState::Driving, forward)
+        };
+        DriveResponse {
+            state,
+            joint_torque,
+        }
     }
 
     /// Rod (motor) torque that makes the joint exert `tau`: `ratio * |tau| /
@@ -85,6 +152,27 @@ impl Actuator {
     pub fn motor_torque_limit(&self) -> f64 {
         self.rod_torque(self.joint_torque_limit)
     }
+}
+
+/// Whether the screw stands still, and who turns it when it does not.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DriveState {
+    /// The thread friction (and the motor) hold the load: no motion.
+    Holding,
+    /// The motor turns the screw.
+    Driving,
+    /// The load turns the screw back against the motor.
+    BackDriven,
+}
+
+/// The answer of [`Actuator::respond`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DriveResponse {
+    /// Holding, driving or back-driven.
+    pub state: DriveState,
+    /// Joint torque the drive applies to the joint (N m).
+    pub joint_torque: f64,
 }
 
 /// A contact force applied by a finger at a point of one of its links.
@@ -171,9 +259,9 @@ pub enum ServoMode {
     },
 }
 
-/// A joint-level model of one PAMH drive: a position servo with negligible
-/// friction (no external load) and a force servo whose friction is a
-/// function of the torque alone, saturated at the motor limit.
+/// A joint-level model of one PAMH drive: a position or force loop whose
+/// rod torque passes through the screw ([`Actuator::respond`]: thread
+/// friction a function of the torque alone), saturated at the motor limit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointServo {
     /// The drive.
@@ -212,9 +300,11 @@ impl JointServo {
     }
 
     /// Advances the joint by `dt` seconds under a mode and an external joint
-    /// torque (e.g. `J^T f` from contact); a self-locking drive holds against
-    /// external torque the motor does not overcome. Returns the joint torque
-    /// the drive applied.
+    /// torque (e.g. `-J^T f` of a contact force); whether the screw holds,
+    /// and the torque it passes on, come from [`Actuator::respond`]: a
+    /// position servo at its target (zero command) holds a back-driving load
+    /// only by the thread friction, i.e. only when the screw is
+    /// self-locking. Returns the joint torque the drive applied.
     pub fn step(&mut self, mode: ServoMode, external: f64, dt: f64) -> Result<f64> {
         if !(dt.is_finite()
             && dt > 0.0
@@ -226,13 +316,14 @@ impl JointServo {
                 "servo step needs dt > 0, a finite load and a positive inertia".into(),
             ));
         }
-        let drive = self.joint_torque(self.command(mode));
-        let net = drive + external;
-        if self.actuator.self_locking() && drive.abs() < external.abs() && drive * external < 0.0 {
-            // The screw holds: the load cannot turn the rod back.
+        let response = self.actuator.respond(self.command(mode), external);
+        if response.state == DriveState::Holding {
+            // The screw holds: neither the load nor the motor turns the rod.
             self.omega = 0.0;
-            return Ok(-external);
+            return Ok(response.joint_torque);
         }
+        let drive = response.joint_torque;
+        let net = drive + external;
         self.omega += net / self.inertia * dt;
         self.theta += self.omega * dt;
         if self.theta < self.limits.0 || self.theta > self.limits.1 {

@@ -38,7 +38,9 @@ pub mod urdf_out;
 pub mod voxel;
 pub mod workspace;
 
-pub use actuation::{Actuator, FingerForce, ForceCheck, JointServo, ServoMode};
+pub use actuation::{
+    Actuator, DriveResponse, DriveState, FingerForce, ForceCheck, JointServo, ServoMode,
+};
 pub use error::{HandError, Result};
 pub use fk::TaxelPose;
 pub use ik_dls::{DlsOptions, DlsSolution, PointTarget};
