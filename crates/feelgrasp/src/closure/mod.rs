@@ -16,6 +16,7 @@
 pub mod force;
 pub mod form;
 pub mod friction;
+pub mod grasp_forces;
 mod lp;
 pub mod reciprocal;
 pub mod three_contact;

@@ -25,6 +25,7 @@ pub mod collision;
 pub mod dh;
 pub mod error;
 pub mod fk;
+pub mod force_feasibility;
 pub mod ik_dls;
 pub mod ik_pamh;
 pub mod jacobian;
