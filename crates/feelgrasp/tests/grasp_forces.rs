@@ -7,7 +7,9 @@ use feelgrasp::closure::grasp_forces::{
     grasp_forces, ContactForce, ForceContact, ForceError, ForceProblem, ForceVerdict,
 };
 use feelgrasp::closure::three_contact::confirms_internal_forces;
-use feelgrasp::closure::{force_closure_socp, three_contact_internal_forces, ThreeContact, Verdict};
+use feelgrasp::closure::{
+    force_closure_socp, three_contact_internal_forces, ThreeContact, Verdict,
+};
 use feelgrasp::hand::force_feasibility::{
     hand_grasp_forces, HandContact, HandForceProblem, HandForces,
 };
@@ -68,7 +70,10 @@ fn verify(p: &ForceProblem, forces: &[ContactForce]) -> f64 {
             t = t.min(f_n - f.torsion.abs() / c.torsion);
         }
     }
-    assert!(net_f.norm() < 1e-8 && net_m.norm() < 1e-8, "{net_f} {net_m}");
+    assert!(
+        net_f.norm() < 1e-8 && net_m.norm() < 1e-8,
+        "{net_f} {net_m}"
+    );
     t
 }
 
@@ -192,7 +197,12 @@ fn random_contacts(rng: &mut ChaCha8Rng, k: usize, soft: bool) -> Vec<ForceConta
                 rng.gen_range(-0.5..0.5),
             );
             let torsion = if soft { 0.005 } else { 0.0 };
-            contact(p, (-p.normalize() + tilt).normalize(), rng.gen_range(0.2..1.0), torsion)
+            contact(
+                p,
+                (-p.normalize() + tilt).normalize(),
+                rng.gen_range(0.2..1.0),
+                torsion,
+            )
         })
         .collect()
 }
@@ -235,13 +245,20 @@ fn forces_balance_sit_in_their_cones_and_do_not_depend_on_frame_or_order() {
         // The contacts in reverse order.
         let mut reversed = p.clone();
         reversed.contacts.reverse();
-        let others = [grasp_forces(&moved).unwrap(), grasp_forces(&reversed).unwrap()];
+        let others = [
+            grasp_forces(&moved).unwrap(),
+            grasp_forces(&reversed).unwrap(),
+        ];
         match ans.verdict {
             ForceVerdict::Feasible { margin: t } => {
                 feasible += 1;
                 assert!((verify(&p, &ans.forces) - t).abs() < 1e-9);
                 for o in &others {
-                    assert!(o.verdict.is_feasible(), "trial {trial}: {t} {:?}", o.verdict);
+                    assert!(
+                        o.verdict.is_feasible(),
+                        "trial {trial}: {t} {:?}",
+                        o.verdict
+                    );
                     let u = margin(o.verdict);
                     assert!((u - t).abs() < 1e-6 * p.max_normal, "{t} {u}");
                 }
@@ -346,13 +363,21 @@ fn bad_input_is_a_typed_error_naming_the_field() {
         grasp_forces(&p),
         Err(ForceError::BadContact { index: 0, .. })
     ));
-    for (min, max) in [(1.0, 0.5), (-1.0, 2.0), (0.0, f64::INFINITY), (0.0, f64::NAN)] {
+    for (min, max) in [
+        (1.0, 0.5),
+        (-1.0, 2.0),
+        (0.0, f64::INFINITY),
+        (0.0, f64::NAN),
+    ] {
         let p = ForceProblem {
             min_normal: min,
             max_normal: max,
             ..good.clone()
         };
-        assert!(matches!(grasp_forces(&p), Err(ForceError::BadLimits { .. })));
+        assert!(matches!(
+            grasp_forces(&p),
+            Err(ForceError::BadLimits { .. })
+        ));
     }
     let p = ForceProblem {
         contacts: vec![],
@@ -537,17 +562,25 @@ fn three_contact_internal_forces_are_returned_only_when_confirmed() {
     // outside the cones and returned it: its forces leave contact 1's
     // pyramid by almost their own size. They are now refused.
     let p = [
-        V::new(-0.22087704194020052, -0.9504613229685418, 0.21871581077881957),
+        V::new(
+            -0.22087704194020052,
+            -0.9504613229685418,
+            0.21871581077881957,
+        ),
         V::new(-0.6808878596480573, -0.5247429595466737, 0.5109173602355722),
         V::new(0.9340513687859207, -0.07568661232196104, 0.3490266138625723),
     ];
     let n = [
         V::new(-0.59839308951228, 0.7031365880204112, -0.3840893763318159),
-        V::new(0.43544713661088397, 0.24121245191751794, -0.8672959957576889),
+        V::new(
+            0.43544713661088397,
+            0.24121245191751794,
+            -0.8672959957576889,
+        ),
         V::new(-0.7357438845065429, 0.6567703602693233, 0.16532885496163774),
     ];
     let at = |mu: f64| -> Vec<Contact> { (0..3).map(|i| Contact::new(p[i], n[i], mu)).collect() };
-    let marginal = at(1.35615005542174916);
+    let marginal = at(1.3561500554217492);
     match three_contact_internal_forces(&marginal, 8) {
         Ok(f) => assert!(confirms_internal_forces(&marginal, &f, 8), "{f:?}"),
         Err(e) => assert_eq!(e, ThreeContact::Undecided),

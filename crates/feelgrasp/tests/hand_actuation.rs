@@ -228,8 +228,9 @@ fn the_holding_band_is_shigleys_raising_and_lowering_torques() {
             let u = 0.5 * low;
             let r = respond(u);
             assert_eq!(r.state, DriveState::BackDriven);
-            let f = u / (screw.dm / 2.0 * (screw.l - pi * screw.f * screw.dm)
-                / (pi * screw.dm + screw.f * screw.l));
+            let f = u
+                / (screw.dm / 2.0 * (screw.l - pi * screw.f * screw.dm)
+                    / (pi * screw.dm + screw.f * screw.l));
             let want = f * screw.l / (2.0 * pi * screw.ratio);
             assert!((r.joint_torque - want).abs() < 1e-12 * tau, "{r:?} {want}");
             assert!(r.joint_torque > 0.0 && r.joint_torque < tau);
@@ -257,7 +258,9 @@ fn a_free_screw_held_inside_its_band_stays_put() {
     let u = s.command(ServoMode::Force { torque: 0.15 });
     assert!(u > -screw.lower(0.2) && u < screw.raise(0.2));
     for _ in 0..100 {
-        let applied = s.step(ServoMode::Force { torque: 0.15 }, -0.2, 1e-4).unwrap();
+        let applied = s
+            .step(ServoMode::Force { torque: 0.15 }, -0.2, 1e-4)
+            .unwrap();
         assert_eq!(applied, 0.2);
     }
     assert_eq!(s.theta, 0.3);

@@ -127,7 +127,9 @@ pub enum ForceError {
         max: f64,
     },
     /// A contact's Jacobian of the wrong shape.
-    #[error("contacts[{index}]: Jacobian is {rows} x {cols}, expected 3 or 6 rows and {joints} columns")]
+    #[error(
+        "contacts[{index}]: Jacobian is {rows} x {cols}, expected 3 or 6 rows and {joints} columns"
+    )]
     BadJacobian {
         /// Contact index.
         index: usize,
@@ -138,8 +140,8 @@ pub enum ForceError {
         /// Number of joints (torque limits).
         joints: usize,
     },
-    /// A joint torque limit that is not positive.
-    #[error("torque_limits[{joint}] = {limit} must be positive")]
+    /// A joint torque limit that is not positive and finite.
+    #[error("torque_limits[{joint}] = {limit} must be positive and finite")]
     BadTorqueLimit {
         /// Joint index.
         joint: usize,
@@ -268,7 +270,7 @@ fn validate(p: &ForceProblem, joints: &Option<JointCoupling>) -> Result<(), Forc
     if let Some(j) = joints {
         let dof = j.limits.len();
         for (k, &limit) in j.limits.iter().enumerate() {
-            if !(limit > 0.0) {
+            if !(limit.is_finite() && limit > 0.0) {
                 return Err(ForceError::BadTorqueLimit { joint: k, limit });
             }
         }
