@@ -550,3 +550,30 @@ fn pamh_torques_are_the_transposed_jacobian_of_the_fingertips() {
     let ans: HandForces = hand_grasp_forces(&weak).unwrap();
     assert!(!ans.verdict.is_feasible(), "{ans:?}");
 }
+
+#[test]
+fn answers_read_as_json() {
+    let p = ForceProblem::squeeze(
+        vec![
+            contact(V::new(0.05, 0.0, 0.0), -V::x(), 0.5, 0.0),
+            contact(V::new(-0.05, 0.0, 0.0), V::x(), 0.5, 0.0),
+        ],
+        1.0,
+        3.0,
+    );
+    let ans = grasp_forces(&p).unwrap();
+    let json = serde_json::to_value(&ans).unwrap();
+    assert_eq!(json["verdict"], "feasible");
+    assert!((json["margin"].as_f64().unwrap() - 1.0).abs() < 1e-6);
+    assert_eq!(json["forces"].as_array().unwrap().len(), 2);
+    assert!((json["forces"][0]["normal"].as_f64().unwrap() - 2.0).abs() < 1e-6);
+    let none = ForceProblem {
+        external: weight(10.0),
+        ..p
+    };
+    let json = serde_json::to_value(grasp_forces(&none).unwrap()).unwrap();
+    assert_eq!(
+        json,
+        serde_json::json!({"verdict": "infeasible", "forces": []})
+    );
+}
