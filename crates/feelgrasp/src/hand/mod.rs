@@ -25,6 +25,7 @@ pub mod collision;
 pub mod dh;
 pub mod error;
 pub mod fk;
+pub mod force_feasibility;
 pub mod ik_dls;
 pub mod ik_pamh;
 pub mod inertia;
@@ -39,7 +40,9 @@ pub mod urdf_out;
 pub mod voxel;
 pub mod workspace;
 
-pub use actuation::{Actuator, FingerForce, ForceCheck, JointServo, ServoMode};
+pub use actuation::{
+    Actuator, DriveResponse, DriveState, FingerForce, ForceCheck, JointServo, ServoMode,
+};
 pub use error::{HandError, Result};
 pub use fk::TaxelPose;
 pub use ik_dls::{DlsOptions, DlsSolution, PointTarget, IK_NORMAL_TOLERANCE, IK_TOLERANCE};
