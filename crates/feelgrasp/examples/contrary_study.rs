@@ -31,10 +31,10 @@ use std::io::Write as _;
 
 use feelgrasp::closure::{
     classify_twist, compatible_twists, mutually_contrary, strictly_positive_combination,
-    TwistRelation, Verdict,
+    ScrewScale, TwistRelation, Verdict,
 };
 use feelgrasp::linalg::rank;
-use feelgrasp::screw::{contact_screw, reciprocal_product, Screw};
+use feelgrasp::screw::{reciprocal_product, Screw};
 use nalgebra::{
     DMatrix, DVector, Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3, Vector4,
 };
@@ -244,7 +244,7 @@ fn random_polytope(rng: &mut ChaCha8Rng) -> Shape {
             .iter()
             .map(|(u, _)| DVector::from_column_slice(u.as_slice()))
             .collect();
-        let spans = rank(&DMatrix::from_columns(&normals)) == 3
+        let spans = rank(&DMatrix::from_columns(&normals)) == Ok(3)
             && strictly_positive_combination(&normals).verdict == Verdict::Yes;
         if spans {
             return Shape::Polytope(planes);
@@ -299,17 +299,24 @@ fn run(
     let mut t = Tally::default();
     for i in 0..count {
         let contacts = family.sample(&mut rng);
-        let screws = contacts.map(|c| contact_screw(&c.p, &c.n, 1.0));
+        // Sampled normals are unit vectors: N = (n; p x n), eq. (1).
+        let screws = contacts.map(|c| Screw::line_unchecked(c.p, c.n));
+        let scale = ScrewScale::of_points(&contacts.map(|c| c.p));
         let pairs = [(0, 1), (1, 2), (2, 0)];
         let g = pairs.map(|(a, b)| reciprocal_product(&screws[a], &screws[b]));
-        // The library's zero rule: |g(A, B)| <= 1e-9 |A| |B| counts as reciprocal.
-        let tol = pairs.map(|(a, b)| 1e-9 * norm(&screws[a]) * norm(&screws[b]));
+        // The library's zero rule: |g(A, B)| <= 1e-9 L |A'| |B'| counts as
+        // reciprocal, A' the screw with its moment about c divided by L.
+        let tol = pairs.map(|(a, b)| {
+            1e-9 * scale.length()
+                * scale.scaled_screw(&screws[a]).norm()
+                * scale.scaled_screw(&screws[b]).norm()
+        });
         t.all_repelling += usize::from((0..3).all(|k| g[k] > tol[k]));
         t.some_reciprocal += usize::from((0..3).any(|k| g[k].abs() <= tol[k]));
-        let c4 = mutually_contrary(&screws);
+        let c4 = mutually_contrary(&screws, &scale);
         if c4 {
             let twist = -(screws[0] + screws[1] + screws[2]);
-            let rel = classify_twist(&screws, &twist);
+            let rel = classify_twist(&screws, &twist, &scale);
             t.witness += usize::from(rel.iter().all(|&r| r == TwistRelation::Repelling));
         }
         let vectors = screws.map(|s| DVector::from_column_slice(s.to_vector().as_slice()));
@@ -337,7 +344,7 @@ fn run(
         }
         if every > 0 && i % every == 0 {
             t.checked += 1;
-            match compatible_twists(&screws) {
+            match compatible_twists(&screws, &scale) {
                 Ok(ct) if ct.repelling_rays.is_empty() == ct.equilibrium.is_yes() => t.agree += 1,
                 other => odd.push(format!(
                     "rays and LP disagree (rank, rays, equilibrium) {:?}: {}",
@@ -348,11 +355,6 @@ fn run(
         }
     }
     t
-}
-
-/// The Euclidean norm of a screw's six coordinates.
-fn norm(s: &Screw) -> f64 {
-    s.to_vector().norm()
 }
 
 fn pct(a: usize, n: usize) -> String {

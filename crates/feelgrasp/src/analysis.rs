@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::closure::{
     compatible_twists, contrary_pairs, force_closure_socp, form_closure, mutually_contrary,
-    reciprocal_matrix, ClosureTest, Verdict,
+    reciprocal_matrix, ClosureTest, ScrewScale, Verdict,
 };
 use crate::contact::ContactModel;
 use crate::grasp::Grasp;
@@ -178,34 +178,43 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
     let prepared = quality::GraspWrenches::new(grasp);
     let wrenches = prepared.points();
     if options.rank {
-        out.rank = Some(if frictionless {
+        let r = if frictionless {
             form_closure_rank(grasp)
         } else {
             rank(&DMatrix::from_fn(6, wrenches.len(), |r, k| wrenches[k][r]))
-        });
+        };
+        match r {
+            Ok(r) => out.rank = Some(r),
+            Err(e) => out.errors.push(format!("rank: {e}")),
+        }
     }
+    let scale = ScrewScale::of_grasp(grasp);
     if let Some(t) = &options.twist {
-        out.twist_relations = Some(crate::closure::classify_twist(&grasp.line_screws(), t));
+        out.twist_relations = Some(crate::closure::classify_twist(
+            &grasp.line_screws(),
+            t,
+            &scale,
+        ));
     }
     if options.screw {
         let screws = grasp.line_screws();
         let m = reciprocal_matrix(&screws);
         out.reciprocal = Some(m.row_iter().map(|r| r.iter().copied().collect()).collect());
         out.contrary_pairs = Some(
-            contrary_pairs(&screws)
+            contrary_pairs(&screws, &scale)
                 .iter()
                 .map(|&(i, j)| [i, j])
                 .collect(),
         );
-        out.mutually_contrary = Some(mutually_contrary(&screws));
-        match compatible_twists(&screws) {
+        out.mutually_contrary = Some(mutually_contrary(&screws, &scale));
+        match compatible_twists(&screws, &scale) {
             Ok(cone) => {
                 out.equilibrium = Some(cone.equilibrium);
                 out.reciprocal_twist_basis = Some(cone.reciprocal_basis.iter().map(six).collect());
                 out.repelling_rays = Some(Some(cone.repelling_rays.iter().map(six).collect()));
             }
             Err(e) => {
-                out.equilibrium = Some(crate::closure::equilibrium(&screws));
+                out.equilibrium = Some(crate::closure::equilibrium(&screws, &scale));
                 out.repelling_rays = Some(None);
                 out.errors.push(format!("repelling_rays: {e}"));
             }
@@ -268,14 +277,18 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
         );
     }
     if options.sigma {
-        let s = quality::grasp_singular_values(grasp);
-        out.sigma_min = s.last().copied();
-        out.singular_values = Some(s);
+        match quality::grasp_singular_values(grasp) {
+            Ok(s) => {
+                out.sigma_min = s.last().copied();
+                out.singular_values = Some(s);
+            }
+            Err(e) => out.errors.push(format!("singular_values: {e}")),
+        }
     }
     out
 }
 
-fn form_closure_rank(grasp: &Grasp) -> usize {
+fn form_closure_rank(grasp: &Grasp) -> Result<usize, crate::linalg::LinalgError> {
     let cols: Vec<_> = grasp
         .contacts
         .iter()

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::closure::cone_edges;
 use crate::contact::{Contact, ContactModel};
 use crate::error::GraspError;
-use crate::screw::{contact_screw, Screw};
+use crate::screw::Screw;
 
 /// Default friction coefficient.
 pub const DEFAULT_MU: f64 = 0.5;
@@ -214,7 +214,7 @@ impl Grasp {
     pub fn line_screws(&self) -> Vec<Screw> {
         self.contacts
             .iter()
-            .map(|c| contact_screw(&c.point, &c.normal, 1.0))
+            .map(|c| Screw::line_unchecked(c.point, c.normal))
             .collect()
     }
 

@@ -28,7 +28,7 @@ fn grasp_strategy(k: std::ops::Range<usize>) -> impl Strategy<Value = Grasp> {
         for (p, tilt) in raw {
             let p = unit(p)?;
             let n = unit((-p + Vector3::from(tilt)).into())?;
-            contacts.push(Contact::new(p, n, 0.5));
+            contacts.push(Contact::new(p, n, 0.5).expect("a valid contact"));
         }
         let c = contacts.iter().map(|c| c.point).sum::<Vector3<f64>>() / contacts.len() as f64;
         let l = feelgrasp::grasp::default_torque_scale(&contacts, &c);
@@ -139,7 +139,7 @@ fn epsilon_matches_brute_force_facet_enumeration() {
                 );
                 if p.norm() > 0.1 {
                     let p = p.normalize();
-                    break Contact::new(p, -p + t, 0.6);
+                    break Contact::new(p, -p + t, 0.6).expect("a valid contact");
                 }
             })
             .collect();
@@ -179,7 +179,7 @@ fn fast_verdict_agrees_with_the_lp_and_the_exact_cone_is_no_stricter() {
                     rng.gen_range(-0.7..0.7),
                     rng.gen_range(-0.7..0.7),
                 );
-                Contact::new(p, -p + t, 0.5)
+                Contact::new(p, -p + t, 0.5).expect("a valid contact")
             })
             .collect();
         let c = contacts.iter().map(|c| c.point).sum::<Vector3<f64>>() / 3.0;

@@ -7,7 +7,7 @@ mod common;
 use common::{cube_seven, frictionless, sphere};
 use feelgrasp::closure::{
     compatible_twists, force_closure_lp, force_closure_socp, form_closure, mutually_contrary,
-    reciprocal_matrix, Verdict,
+    reciprocal_matrix, ScrewScale, Verdict,
 };
 use feelgrasp::quality::{epsilon_l1, epsilon_linf, force_closure, volume_l1};
 use feelgrasp::ContactModel;
@@ -25,11 +25,11 @@ fn t1_sphere_three_frictionless_contacts() {
     assert_eq!(fc.verdict, Verdict::No);
     let m = reciprocal_matrix(&screws);
     assert!(m.iter().all(|g| g.abs() < 1e-12));
-    assert!(!mutually_contrary(&screws));
+    assert!(!mutually_contrary(&screws, &ScrewScale::of_grasp(&g)));
     assert_eq!(epsilon_l1(&g).unwrap(), 0.0);
     // Normals meet at the centre and span a plane: three independent
     // rotations about the centre plus z translation keep every contact.
-    let cone = compatible_twists(&screws).unwrap();
+    let cone = compatible_twists(&screws, &ScrewScale::of_grasp(&g)).unwrap();
     assert_eq!(cone.rank, 2);
     assert_eq!(cone.reciprocal_basis.len(), 4);
     // The three normals balance with equal weights: only reciprocal twists.
@@ -125,7 +125,7 @@ fn t7_seven_contacts_form_close_the_cube() {
     assert_eq!(fc.verdict, Verdict::Yes);
     assert!(force_closure(&g).unwrap());
     close(epsilon_l1(&g).unwrap(), 0.0629, 5e-5);
-    let cone = compatible_twists(&g.line_screws()).unwrap();
+    let cone = compatible_twists(&g.line_screws(), &ScrewScale::of_grasp(&g)).unwrap();
     assert_eq!(cone.equilibrium, Verdict::Yes);
     assert!(cone.reciprocal_basis.is_empty() && cone.repelling_rays.is_empty());
     for drop in 0..7 {
@@ -139,7 +139,7 @@ fn t7_seven_contacts_form_close_the_cube() {
         );
         assert_eq!(epsilon_l1(&g).unwrap(), 0.0);
         // Six contacts leave repelling twists.
-        let cone = compatible_twists(&g.line_screws()).unwrap();
+        let cone = compatible_twists(&g.line_screws(), &ScrewScale::of_grasp(&g)).unwrap();
         assert!(!cone.repelling_rays.is_empty());
     }
     // With friction mu = 0.3, hard fingers: epsilon 0.2164 (qhull).

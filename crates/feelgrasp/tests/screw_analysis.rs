@@ -3,15 +3,20 @@
 
 use feelgrasp::closure::{
     classify_twist, compatible_twists, equilibrium, mutually_contrary, reciprocal_matrix,
-    TwistRelation, Verdict,
+    ScrewScale, TwistRelation, Verdict,
 };
 use feelgrasp::screw::{contact_screw, reciprocal_product, Screw};
 use nalgebra::Vector3;
 
-fn screws(list: &[([f64; 3], [f64; 3])]) -> Vec<Screw> {
-    list.iter()
-        .map(|(p, n)| contact_screw(&Vector3::from(*p), &Vector3::from(*n).normalize(), 1.0))
-        .collect()
+/// The contact screws of `(point, normal)` pairs and the scale of their
+/// points (centroid, largest distance).
+fn screws(list: &[([f64; 3], [f64; 3])]) -> (Vec<Screw>, ScrewScale) {
+    let screws = list
+        .iter()
+        .map(|(p, n)| contact_screw(&Vector3::from(*p), &Vector3::from(*n), 1.0).unwrap())
+        .collect();
+    let points: Vec<Vector3<f64>> = list.iter().map(|(p, _)| Vector3::from(*p)).collect();
+    (screws, ScrewScale::of_points(&points))
 }
 
 /// Three lines that pairwise cross "the contrary way": the z axis, the x
@@ -21,7 +26,7 @@ fn screws(list: &[([f64; 3], [f64; 3])]) -> Vec<Screw> {
 /// g23 = (-1,-1,1) . (y cross x) = (-1,-1,1) . (0,0,-1) = -1.
 #[test]
 fn mutually_contrary_triplets_still_admit_a_repelling_twist() {
-    let n = screws(&[
+    let (n, scale) = screws(&[
         ([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
         ([0.0, 1.0, 0.0], [1.0, 0.0, 0.0]),
         ([-1.0, 0.0, 1.0], [0.0, 1.0, 0.0]),
@@ -35,13 +40,16 @@ fn mutually_contrary_triplets_still_admit_a_repelling_twist() {
         assert!((g[(i, j)] - (p2 - p1).dot(&n2.cross(&n1))).abs() < 1e-12);
     }
     assert!(g[(0, 1)] < 0.0 && g[(1, 2)] < 0.0 && g[(0, 2)] < 0.0, "{g}");
-    assert!(mutually_contrary(&n));
+    assert!(mutually_contrary(&n, &scale));
     // Eq. (4) does not restrain: T = -(N1 + N2 + N3), read as a twist, has
     // g(N_i, T) = -(g_i1 + g_i2 + g_i3) > 0 for every i (the diagonal of a
     // line is 0): it breaks all three contacts.
     let t = -(n[0] + n[1] + n[2]);
-    assert_eq!(classify_twist(&n, &t), vec![TwistRelation::Repelling; 3]);
-    let cone = compatible_twists(&n).unwrap();
+    assert_eq!(
+        classify_twist(&n, &t, &scale),
+        vec![TwistRelation::Repelling; 3]
+    );
+    let cone = compatible_twists(&n, &scale).unwrap();
     assert_eq!(cone.equilibrium, Verdict::No);
     assert!(!cone.repelling_rays.is_empty());
     assert_eq!(
@@ -51,7 +59,7 @@ fn mutually_contrary_triplets_still_admit_a_repelling_twist() {
     );
     // Each repelling ray breaks some contacts and keeps the rest.
     for ray in &cone.repelling_rays {
-        let rel = classify_twist(&n, ray);
+        let rel = classify_twist(&n, ray, &scale);
         assert!(!rel.contains(&TwistRelation::Contrary), "{rel:?}");
         assert!(rel.contains(&TwistRelation::Repelling), "{rel:?}");
     }
@@ -61,16 +69,16 @@ fn mutually_contrary_triplets_still_admit_a_repelling_twist() {
 fn repelling_rays_of_independent_contacts_are_the_dual_basis() {
     // Three contacts with independent screws: the pointed cone is simplicial,
     // its rays T_i satisfy g(N_j, T_i) = 0 for j != i and > 0 for j = i.
-    let n = screws(&[
+    let (n, scale) = screws(&[
         ([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
         ([0.3, -0.2, 0.0], [0.0, 1.0, 0.2]),
         ([1.0, 0.5, 0.1], [1.0, 0.0, 0.0]),
     ]);
-    let cone = compatible_twists(&n).unwrap();
+    let cone = compatible_twists(&n, &scale).unwrap();
     assert_eq!(cone.rank, 3);
     assert_eq!(cone.repelling_rays.len(), 3);
     for ray in &cone.repelling_rays {
-        let rel = classify_twist(&n, ray);
+        let rel = classify_twist(&n, ray, &scale);
         let repel = rel
             .iter()
             .filter(|r| **r == TwistRelation::Repelling)
@@ -89,7 +97,7 @@ fn repelling_rays_of_independent_contacts_are_the_dual_basis() {
 /// must make the same call rather than contradict them.
 #[test]
 fn nearly_balanced_triplet_gets_one_consistent_answer() {
-    let n = screws(&[
+    let (n, scale) = screws(&[
         (
             [
                 0.15180737705183867,
@@ -123,11 +131,11 @@ fn nearly_balanced_triplet_gets_one_consistent_answer() {
             ],
         ),
     ]);
-    let cone = compatible_twists(&n).unwrap();
+    let cone = compatible_twists(&n, &scale).unwrap();
     assert_eq!(cone.rank, 2);
     assert_eq!(
         cone.repelling_rays.is_empty(),
         cone.equilibrium == Verdict::Yes
     );
-    assert_eq!(equilibrium(&n), cone.equilibrium);
+    assert_eq!(equilibrium(&n, &scale), cone.equilibrium);
 }

@@ -49,7 +49,7 @@ fn grasp(
     offset: V,
 ) -> Grasp {
     let contacts: Vec<Contact> = (0..3)
-        .map(|i| Contact::new(points[i], normals[i], mu))
+        .map(|i| Contact::new(points[i], normals[i], mu).expect("a valid contact"))
         .collect();
     let center = contacts.iter().map(|c| c.point).sum::<V>() / 3.0 + offset;
     let l = default_torque_scale(&contacts, &center) * l_factor;
@@ -252,7 +252,7 @@ fn permuting_or_translating_the_contacts_changes_nothing_but_names() {
         let moved: Vec<Contact> = g
             .contacts
             .iter()
-            .map(|c| Contact::new(c.point + shift, c.normal, c.mu))
+            .map(|c| Contact::new(c.point + shift, c.normal, c.mu).expect("a valid contact"))
             .collect();
         let m = three_contact_closure(&moved, 8, g.torque_scale);
         assert_eq!(std::mem::discriminant(&m), std::mem::discriminant(&base));

@@ -107,7 +107,13 @@ pub fn force_closure_socp(grasp: &Grasp) -> ClosureTest {
             .map(|c| DVector::from_column_slice(c.wrench.as_slice()))
             .collect::<Vec<_>>(),
     );
-    let r = rank(&g);
+    let Ok(r) = rank(&g) else {
+        return ClosureTest {
+            rank: 0,
+            verdict: Verdict::Unknown,
+            margin: f64::NAN,
+        };
+    };
     if r < 6 {
         return ClosureTest {
             rank: r,

@@ -24,7 +24,8 @@ pub fn form_closure(grasp: &Grasp) -> ClosureTest {
     closure_of(&screws)
 }
 
-/// Rank and strictly-positive-combination test of a set of 6-vectors.
+/// Rank and strictly-positive-combination test of a set of 6-vectors;
+/// unknown when the rank cannot be computed.
 pub(crate) fn closure_of(vectors: &[DVector<f64>]) -> ClosureTest {
     if vectors.is_empty() {
         return ClosureTest {
@@ -34,7 +35,14 @@ pub(crate) fn closure_of(vectors: &[DVector<f64>]) -> ClosureTest {
         };
     }
     let m = DMatrix::from_columns(vectors);
-    let r = rank(&m);
+    let Ok(r) = rank(&m) else {
+        // Non-finite wrenches or a decomposition that did not converge.
+        return ClosureTest {
+            rank: 0,
+            verdict: Verdict::Unknown,
+            margin: f64::NAN,
+        };
+    };
     if r < 6 {
         return ClosureTest {
             rank: r,

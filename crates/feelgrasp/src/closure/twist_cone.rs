@@ -13,11 +13,19 @@
 //! - `P = {0}` (only reciprocal twists remain) exactly when the contacts admit
 //!   a strictly positive equilibrium `sum l_i N_i = 0` (Stiemke's
 //!   alternative). Both are computed independently here.
+//!
+//! All of it is computed in the scaled coordinates of a [`ScrewScale`]
+//! (moments about the grasp's reference point `c` over its length `L`,
+//! twists as `(L w; v_c)`), where every entry is of order one, so the rank
+//! decision and the sign tests do not depend on where the origin is or on
+//! the grasp's size. The twists returned are about the origin, like the
+//! screws.
 
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use super::lp::strictly_positive_combination;
+use super::reciprocal::{ScrewScale, ZERO_TOL};
 use super::Verdict;
 use crate::error::QualityError;
 use crate::linalg::row_and_null_space;
@@ -31,24 +39,21 @@ pub const MAX_RAY_CANDIDATES: usize = 200_000;
 pub struct CompatibleTwists {
     /// Rank of `K` (of the contact screws).
     pub rank: usize,
-    /// Orthonormal basis (as 6-vectors `(w; v)`) of the reciprocal twists.
+    /// A basis of the reciprocal twists, as twists `(w; v)` about the
+    /// origin; orthonormal in the scaled coordinates `(L w; v_c)`.
     pub reciprocal_basis: Vec<Twist>,
-    /// Unit extreme rays of the pointed part: repelling twists.
+    /// Extreme rays of the pointed part, repelling twists about the origin;
+    /// of unit length in the scaled coordinates `(L w; v_c)`.
     pub repelling_rays: Vec<Twist>,
     /// A strictly positive equilibrium of the screws exists (LP).
     pub equilibrium: Verdict,
 }
 
-/// The rows `(N.s0, N.s)` that turn a twist `(w; v)` into `g(N, T)`.
-fn constraint_matrix(screws: &[Screw]) -> DMatrix<f64> {
-    DMatrix::from_fn(screws.len(), 6, |i, j| {
-        let n = &screws[i];
-        if j < 3 {
-            n.s0[j]
-        } else {
-            n.s[j - 3]
-        }
-    })
+/// The rows `(N'.s0, N'.s)` of the scaled screws `N'`, which turn a scaled
+/// twist `(L w; v_c)` into `g(N, T)`.
+fn constraint_matrix(screws: &[Screw], scale: &ScrewScale) -> DMatrix<f64> {
+    let scaled: Vec<_> = screws.iter().map(|n| scale.scaled_screw(n)).collect();
+    DMatrix::from_fn(screws.len(), 6, |i, j| scaled[i][(j + 3) % 6])
 }
 
 fn binomial(n: usize, k: usize) -> usize {
@@ -88,16 +93,25 @@ fn for_each_subset(n: usize, k: usize, mut f: impl FnMut(&[usize])) {
     }
 }
 
-/// The compatible-twist cone of `screws` (line screws of the contacts).
+/// The compatible-twist cone of `screws` (line screws of the contacts, about
+/// the origin), with the zero tests made in the coordinates of `scale`.
 ///
 /// Errors with [`QualityError::TooLarge`] when enumerating the extreme rays
-/// would take more than [`MAX_RAY_CANDIDATES`] candidate supports.
-pub fn compatible_twists(screws: &[Screw]) -> Result<CompatibleTwists, QualityError> {
-    let k_mat = constraint_matrix(screws);
-    let (row, null) = row_and_null_space(&k_mat);
+/// would take more than [`MAX_RAY_CANDIDATES`] candidate supports, and with
+/// [`QualityError::NotConverged`] or [`QualityError::Degenerate`] when a
+/// singular value decomposition fails (non-finite screws).
+pub fn compatible_twists(
+    screws: &[Screw],
+    scale: &ScrewScale,
+) -> Result<CompatibleTwists, QualityError> {
+    let k_mat = constraint_matrix(screws, scale);
+    let (row, null) = row_and_null_space(&k_mat)?;
     let r = row.len();
-    let reciprocal_basis = null.iter().map(to_twist).collect();
-    let rays = repelling_rays(&k_mat, &row)?;
+    let reciprocal_basis = null.iter().map(|z| scale.twist_from_scaled(z)).collect();
+    let rays = repelling_rays(&k_mat, &row)?
+        .iter()
+        .map(|z| scale.twist_from_scaled(z))
+        .collect();
     Ok(CompatibleTwists {
         rank: r,
         reciprocal_basis,
@@ -110,10 +124,13 @@ pub fn compatible_twists(screws: &[Screw]) -> Result<CompatibleTwists, QualityEr
 /// (Then only reciprocal twists are compatible.) Decided on the screws'
 /// numerically significant part, the same rank decision the repelling rays
 /// use, so that the two never contradict each other on nearly dependent sets.
-pub fn equilibrium(screws: &[Screw]) -> Verdict {
-    let k_mat = constraint_matrix(screws);
-    let (row, _) = row_and_null_space(&k_mat);
-    equilibrium_in(&k_mat, &row)
+/// Unknown when the decomposition fails (non-finite screws).
+pub fn equilibrium(screws: &[Screw], scale: &ScrewScale) -> Verdict {
+    let k_mat = constraint_matrix(screws, scale);
+    match row_and_null_space(&k_mat) {
+        Ok((row, _)) => equilibrium_in(&k_mat, &row),
+        Err(_) => Verdict::Unknown,
+    }
 }
 
 /// The LP of [`strictly_positive_combination`] on the rows of `K B`.
@@ -128,18 +145,15 @@ fn equilibrium_in(k_mat: &DMatrix<f64>, row: &[DVector<f64>]) -> Verdict {
     strictly_positive_combination(&vectors).verdict
 }
 
-fn to_twist(v: &DVector<f64>) -> Twist {
-    Screw::new(
-        nalgebra::Vector3::new(v[0], v[1], v[2]),
-        nalgebra::Vector3::new(v[3], v[4], v[5]),
-    )
-}
-
 /// Extreme rays of `{T in row K : K T >= 0}`. With `B` an orthonormal basis
 /// of `row K` and `M = K B` (rank `r`), every extreme ray of `{z : M z >= 0}`
 /// is cut out by `r - 1` independent active rows; each candidate support is
-/// tried and kept when the rest of `M z` is non-negative.
-fn repelling_rays(k_mat: &DMatrix<f64>, row: &[DVector<f64>]) -> Result<Vec<Twist>, QualityError> {
+/// tried and kept when the rest of `M z` is non-negative. The rays are unit
+/// vectors in the coordinates of `K`'s columns.
+fn repelling_rays(
+    k_mat: &DMatrix<f64>,
+    row: &[DVector<f64>],
+) -> Result<Vec<DVector<f64>>, QualityError> {
     let r = row.len();
     let k = k_mat.nrows();
     if r == 0 {
@@ -156,14 +170,21 @@ fn repelling_rays(k_mat: &DMatrix<f64>, row: &[DVector<f64>]) -> Result<Vec<Twis
     let b = DMatrix::from_columns(row);
     let m = k_mat * &b; // k x r
     let row_norm: Vec<f64> = (0..k).map(|i| m.row(i).norm()).collect();
-    let tol = 1e-9;
+    let tol = ZERO_TOL;
     let mut rays: Vec<DVector<f64>> = Vec::new();
+    let mut failure = None;
     for_each_subset(k, r - 1, |subset| {
         let z = if subset.is_empty() {
             DVector::from_element(1, 1.0)
         } else {
             let sub = DMatrix::from_fn(subset.len(), r, |i, j| m[(subset[i], j)]);
-            let (srow, snull) = row_and_null_space(&sub);
+            let (srow, snull) = match row_and_null_space(&sub) {
+                Ok(spaces) => spaces,
+                Err(e) => {
+                    failure.get_or_insert(e);
+                    return;
+                }
+            };
             if srow.len() != r - 1 || snull.len() != 1 {
                 return;
             }
@@ -183,7 +204,10 @@ fn repelling_rays(k_mat: &DMatrix<f64>, row: &[DVector<f64>]) -> Result<Vec<Twis
             rays.push(t);
         }
     });
-    Ok(rays.iter().map(to_twist).collect())
+    match failure {
+        Some(e) => Err(e.into()),
+        None => Ok(rays),
+    }
 }
 
 #[cfg(test)]

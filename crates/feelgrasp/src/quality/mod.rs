@@ -225,9 +225,10 @@ pub fn volume_of(points: &[V6]) -> Result<f64, QualityError> {
 }
 
 /// Singular values of the grasp matrix, largest first (six of them, zeros
-/// included when it has fewer columns or lower rank).
-pub fn grasp_singular_values(grasp: &Grasp) -> Vec<f64> {
-    let mut s = singular_values(&grasp.grasp_matrix());
+/// included when it has fewer columns or lower rank). Errors when the
+/// matrix is not finite or the decomposition does not converge.
+pub fn grasp_singular_values(grasp: &Grasp) -> Result<Vec<f64>, QualityError> {
+    let mut s = singular_values(&grasp.grasp_matrix())?;
     s.resize(6, 0.0);
-    s
+    Ok(s)
 }

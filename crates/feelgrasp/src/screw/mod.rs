@@ -18,6 +18,62 @@ pub use ops::{contact_screw, reciprocal_product};
 
 use nalgebra::{Isometry3, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Directions (normals, line directions) shorter than this are refused as
+/// zero. Directions are dimensionless, so the bound is absolute.
+pub const MIN_DIRECTION_NORM: f64 = 1e-12;
+
+/// Why a line or contact screw could not be built. Every variant names the
+/// argument.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum ScrewError {
+    /// A coordinate or magnitude is NaN or infinite.
+    #[error("the {what} is not finite")]
+    NonFinite {
+        /// The argument: `point`, `direction`, `normal`, `magnitude`.
+        what: &'static str,
+    },
+    /// A direction of (numerically) zero length.
+    #[error("the {what} has length {length:e}: a line needs a direction")]
+    ZeroDirection {
+        /// The argument.
+        what: &'static str,
+        /// Its length.
+        length: f64,
+    },
+    /// A length that must be finite and strictly positive.
+    #[error("the {what} must be finite and positive (got {value})")]
+    NotPositive {
+        /// The argument.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}
+
+/// `v` as a finite vector, or the error naming `what`.
+pub(crate) fn finite(v: &Vector3<f64>, what: &'static str) -> Result<Vector3<f64>, ScrewError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(*v)
+    } else {
+        Err(ScrewError::NonFinite { what })
+    }
+}
+
+/// The unit vector along `v`, refusing non-finite and (near-)zero vectors.
+/// Robust to huge components: `v` is divided by its largest entry first, so
+/// the norm cannot overflow.
+pub fn unit_direction(v: &Vector3<f64>, what: &'static str) -> Result<Vector3<f64>, ScrewError> {
+    let v = finite(v, what)?;
+    let big = v.amax();
+    let length = v.norm();
+    if big == 0.0 || (length.is_finite() && length <= MIN_DIRECTION_NORM) {
+        return Err(ScrewError::ZeroDirection { what, length });
+    }
+    let w = v / big;
+    Ok(w / w.norm())
+}
 
 /// A screw in axis coordinates: the primary part `s` and the moment part `s0`,
 /// both taken about the same reference point.
@@ -40,21 +96,31 @@ pub type Twist = Screw;
 pub type Wrench = Screw;
 
 impl Screw {
-    /// A screw from its two parts.
+    /// A screw from its two parts (plain coordinates, not checked).
     pub fn new(s: Vector3<f64>, s0: Vector3<f64>) -> Self {
         Screw { s, s0 }
     }
 
     /// The line through `point` with direction `direction` (not normalised):
-    /// `(d; p x d)`.
+    /// `(d; p x d)`. Errors when the point or the direction is not finite or
+    /// the direction is shorter than [`MIN_DIRECTION_NORM`].
     ///
     /// ```
     /// use feelgrasp::screw::Screw;
     /// use nalgebra::Vector3;
-    /// let line = Screw::line(Vector3::new(0.0, 1.0, 0.0), Vector3::x());
+    /// let line = Screw::line(Vector3::new(0.0, 1.0, 0.0), Vector3::x()).unwrap();
     /// assert_eq!(line.s0, Vector3::new(0.0, 0.0, -1.0));
+    /// assert!(Screw::line(Vector3::zeros(), Vector3::zeros()).is_err());
     /// ```
-    pub fn line(point: Vector3<f64>, direction: Vector3<f64>) -> Self {
+    pub fn line(point: Vector3<f64>, direction: Vector3<f64>) -> Result<Self, ScrewError> {
+        let point = finite(&point, "point")?;
+        unit_direction(&direction, "direction")?;
+        Ok(Screw::line_unchecked(point, direction))
+    }
+
+    /// [`Screw::line`] without the checks, for directions and points already
+    /// validated (a zero or non-finite input gives a zero or NaN screw).
+    pub fn line_unchecked(point: Vector3<f64>, direction: Vector3<f64>) -> Self {
         Screw {
             s: direction,
             s0: point.cross(&direction),
@@ -80,9 +146,11 @@ impl Screw {
         }
     }
 
-    /// A pure rotation with angular velocity `w` about the axis through `point`.
+    /// A pure rotation with angular velocity `w` about the axis through `point`
+    /// (`w = 0` gives the zero twist). Like [`Screw::new`], a plain
+    /// coordinate constructor: it does not check finiteness.
     pub fn rotation_about(point: Vector3<f64>, w: Vector3<f64>) -> Twist {
-        Screw::line(point, w)
+        Screw::line_unchecked(point, w)
     }
 
     /// The six coordinates `[s; s0]`.

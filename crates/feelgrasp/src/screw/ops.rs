@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use super::Screw;
+use super::{finite, unit_direction, Screw, ScrewError};
 
 /// The reciprocal product `g(A, B) = a . b0 + b . a0` (paper eq. 2).
 ///
@@ -14,8 +14,8 @@ use super::Screw;
 /// use feelgrasp::screw::{reciprocal_product, Screw};
 /// use nalgebra::Vector3;
 /// // The z axis and the line along +x through (0, 1, 0): g = -1 (contrary).
-/// let z_axis = Screw::line(Vector3::zeros(), Vector3::z());
-/// let x_line = Screw::line(Vector3::new(0.0, 1.0, 0.0), Vector3::x());
+/// let z_axis = Screw::line(Vector3::zeros(), Vector3::z()).unwrap();
+/// let x_line = Screw::line(Vector3::new(0.0, 1.0, 0.0), Vector3::x()).unwrap();
 /// assert_eq!(reciprocal_product(&z_axis, &x_line), -1.0);
 /// ```
 pub fn reciprocal_product(a: &Screw, b: &Screw) -> f64 {
@@ -23,13 +23,35 @@ pub fn reciprocal_product(a: &Screw, b: &Screw) -> f64 {
 }
 
 /// The line screw of a normal force of magnitude `magnitude` applied at
-/// `point` along the inward unit normal `normal`: `N = F (n; p x n)`, paper
-/// eq. (1). Moments are about the origin of the coordinates given.
+/// `point` along the inward normal `normal` (normalised here):
+/// `N = F (n; p x n)`, paper eq. (1). Moments are about the origin of the
+/// coordinates given.
 ///
 /// `g(N, T)` is then `F` times the normal velocity `n . v_p` of the contact
 /// point under the twist `T`: positive when the contact breaks.
-pub fn contact_screw(point: &Vector3<f64>, normal: &Vector3<f64>, magnitude: f64) -> Screw {
-    Screw::line(*point, *normal) * magnitude
+///
+/// Errors when the point, the normal or the magnitude is not finite, or the
+/// normal is (numerically) zero: such inputs would otherwise turn into NaN.
+///
+/// ```
+/// use feelgrasp::screw::contact_screw;
+/// use nalgebra::Vector3;
+/// let n = contact_screw(&Vector3::x(), &Vector3::new(0.0, 0.0, 2.0), 1.0).unwrap();
+/// assert_eq!(n.s, Vector3::z());
+/// assert!(contact_screw(&Vector3::x(), &Vector3::zeros(), 1.0).is_err());
+/// assert!(contact_screw(&Vector3::x(), &Vector3::z(), f64::NAN).is_err());
+/// ```
+pub fn contact_screw(
+    point: &Vector3<f64>,
+    normal: &Vector3<f64>,
+    magnitude: f64,
+) -> Result<Screw, ScrewError> {
+    let point = finite(point, "point")?;
+    let normal = unit_direction(normal, "normal")?;
+    if !magnitude.is_finite() {
+        return Err(ScrewError::NonFinite { what: "magnitude" });
+    }
+    Ok(Screw::line_unchecked(point, normal) * magnitude)
 }
 
 impl std::ops::Mul<f64> for Screw {
@@ -71,7 +93,7 @@ mod tests {
     fn power_of_a_force_on_a_translation() {
         // T9: N = (z; 0): translating along +z breaks the contact, rotating
         // about x keeps it.
-        let n = contact_screw(&Vector3::zeros(), &Vector3::z(), 1.0);
+        let n = contact_screw(&Vector3::zeros(), &Vector3::z(), 1.0).unwrap();
         assert_eq!(
             reciprocal_product(&n, &Screw::translation(Vector3::z())),
             1.0
@@ -104,7 +126,7 @@ mod tests {
             Vector3::new(1.0, 2.0, 2.0) / 3.0,
         );
         let (p2, n2) = (Vector3::new(-1.0, 0.5, 0.0), Vector3::new(0.0, 0.6, 0.8));
-        let g = reciprocal_product(&Screw::line(p1, n1), &Screw::line(p2, n2));
+        let g = reciprocal_product(&Screw::line_unchecked(p1, n1), &Screw::line_unchecked(p2, n2));
         assert!((g - (p2 - p1).dot(&n2.cross(&n1))).abs() < 1e-14);
     }
 

@@ -12,7 +12,7 @@ pub fn sphere(angles_deg: &[f64], model: ContactModel, mu: f64, edges: usize) ->
         .map(|a| {
             let t = a.to_radians();
             let p = Vector3::new(t.cos(), t.sin(), 0.0);
-            Contact::new(p, -p, mu)
+            Contact::new(p, -p, mu).expect("a point on the unit sphere")
         })
         .collect();
     Grasp::new(contacts, model, edges, Vector3::zeros(), 1.0)
@@ -22,7 +22,7 @@ pub fn sphere(angles_deg: &[f64], model: ContactModel, mu: f64, edges: usize) ->
 pub fn frictionless(list: &[([f64; 3], [f64; 3])]) -> Grasp {
     let contacts = list
         .iter()
-        .map(|(p, n)| Contact::new(Vector3::from(*p), Vector3::from(*n), 0.0))
+        .map(|(p, n)| Contact::new(Vector3::from(*p), Vector3::from(*n), 0.0).expect("a valid contact"))
         .collect();
     Grasp::new(
         contacts,
