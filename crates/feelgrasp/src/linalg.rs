@@ -72,19 +72,25 @@ fn svd_capped(
     compute_v: bool,
     max_iterations: usize,
 ) -> Result<SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, LinalgError> {
-    if let Some(k) = m.iter().position(|x| !x.is_finite()) {
-        // nalgebra stores columns first.
-        return Err(LinalgError::NonFinite {
-            rows: m.nrows(),
-            cols: m.ncols(),
-            row: k % m.nrows(),
-            col: k / m.nrows(),
-        });
-    }
+    check_finite(m)?;
     // `try_new` treats 0 as "no cap"; never pass it.
     let cap = max_iterations.max(1);
     SVD::try_new(m.clone(), compute_u, compute_v, SVD_EPS, cap)
         .ok_or(LinalgError::NotConverged { iterations: cap })
+}
+
+/// The first non-finite entry of `m`, as an error.
+fn check_finite(m: &DMatrix<f64>) -> Result<(), LinalgError> {
+    match m.iter().position(|x| !x.is_finite()) {
+        // nalgebra stores columns first.
+        Some(k) => Err(LinalgError::NonFinite {
+            rows: m.nrows(),
+            cols: m.ncols(),
+            row: k % m.nrows(),
+            col: k / m.nrows(),
+        }),
+        None => Ok(()),
+    }
 }
 
 /// Singular values of `m`, largest first (none for an empty matrix).
@@ -120,6 +126,7 @@ pub fn row_and_null_space(
     if n == 0 {
         return Ok((Vec::new(), Vec::new()));
     }
+    check_finite(m)?;
     // Pad with zero rows so the SVD returns all n right singular vectors.
     let rows = m.nrows().max(n);
     let mut padded = DMatrix::zeros(rows, n);
