@@ -244,9 +244,10 @@ impl Placement {
     }
 }
 
-/// The identity, the brief's hard case (a grasp of size 1e-2 about 1e3 from
-/// the origin, i.e. 1e5 L away), and `count` random placements with scales
-/// log-uniform in [1e-3, 1e3] and offsets up to 1e3 times the scale.
+/// The identity, three hard cases (a grasp of size 1e-2 about 1e3 from the
+/// origin, i.e. 1e5 L away; size 1e3 at 1e6; size 1 at 1e5), and `count`
+/// random placements with scales log-uniform in [1e-3, 1e3] and offsets up
+/// to 1e3 times the scale.
 fn placements(seed: u64, count: usize) -> Vec<Placement> {
     let mut rng = Rng(seed);
     let mut out = vec![
@@ -260,6 +261,11 @@ fn placements(seed: u64, count: usize) -> Vec<Placement> {
             s: 1e3,
             r: UnitQuaternion::identity(),
             t: V3::new(-4e5, 7e5, 5e5),
+        },
+        Placement {
+            s: 1.0,
+            r: UnitQuaternion::identity(),
+            t: V3::new(3e4, -8e4, 5e4),
         },
     ];
     for _ in 0..count {
