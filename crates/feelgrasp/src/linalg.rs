@@ -61,7 +61,11 @@ impl From<LinalgError> for QualityError {
 
 /// The SVD of `m` (non-empty), singular values largest first, with at most
 /// [`SVD_MAX_ITERATIONS`] iterations.
-pub fn svd(m: &DMatrix<f64>, compute_u: bool, compute_v: bool) -> Result<SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, LinalgError> {
+pub fn svd(
+    m: &DMatrix<f64>,
+    compute_u: bool,
+    compute_v: bool,
+) -> Result<SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, LinalgError> {
     svd_capped(m, compute_u, compute_v, SVD_MAX_ITERATIONS)
 }
 
@@ -117,11 +121,12 @@ pub fn rank(m: &DMatrix<f64>) -> Result<usize, LinalgError> {
     Ok(s.iter().filter(|&&x| x > RANK_TOL * top).count())
 }
 
+/// Orthonormal bases of a row space and a null space.
+pub type Subspaces = (Vec<DVector<f64>>, Vec<DVector<f64>>);
+
 /// Orthonormal bases of the row space and of the null space of `m`
 /// (`m` has `ncols` columns; both bases are vectors of that length).
-pub fn row_and_null_space(
-    m: &DMatrix<f64>,
-) -> Result<(Vec<DVector<f64>>, Vec<DVector<f64>>), LinalgError> {
+pub fn row_and_null_space(m: &DMatrix<f64>) -> Result<Subspaces, LinalgError> {
     let n = m.ncols();
     if n == 0 {
         return Ok((Vec::new(), Vec::new()));
@@ -160,7 +165,9 @@ mod tests {
     #[test]
     fn an_exhausted_cap_is_an_error_not_a_hang() {
         // A generic 6 x 6 matrix needs more than one QR sweep.
-        let m = DMatrix::from_fn(6, 6, |i, j| ((i * 7 + j * 3) % 5) as f64 + 0.1 * (i + j) as f64);
+        let m = DMatrix::from_fn(6, 6, |i, j| {
+            ((i * 7 + j * 3) % 5) as f64 + 0.1 * (i + j) as f64
+        });
         assert_eq!(
             svd_capped(&m, false, false, 1).err(),
             Some(LinalgError::NotConverged { iterations: 1 })

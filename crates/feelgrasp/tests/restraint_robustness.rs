@@ -160,7 +160,11 @@ fn screw_analysis_of_non_finite_screws_is_unknown_not_a_hang() {
     // A hand-built grasp with an overflowing contact point: the wrenches are
     // infinite, form closure is unknown rather than a hang or a "no".
     let contacts = vec![
-        Contact::new_unchecked(V3::new(f64::MAX, f64::MAX, 0.0), V3::new(1.0, -1.0, 0.3), 0.0),
+        Contact::new_unchecked(
+            V3::new(f64::MAX, f64::MAX, 0.0),
+            V3::new(1.0, -1.0, 0.3),
+            0.0,
+        ),
         Contact::new_unchecked(V3::x(), -V3::x(), 0.0),
     ];
     let g = Grasp::new(contacts, ContactModel::Frictionless, 8, V3::zeros(), 1.0);
@@ -349,7 +353,11 @@ fn same_in_every_placement(
     seed: u64,
 ) {
     for pl in placements(seed, 60) {
-        assert_eq!(&verdicts(contacts, twists, &pl), expected, "placed by {pl:?}");
+        assert_eq!(
+            &verdicts(contacts, twists, &pl),
+            expected,
+            "placed by {pl:?}"
+        );
     }
 }
 

@@ -26,8 +26,7 @@ pub use form::form_closure;
 pub use friction::{cone_edges, tangent_basis};
 pub use lp::strictly_positive_combination;
 pub use reciprocal::{
-    classify_twist, contrary_pairs, mutually_contrary, reciprocal_matrix, ScrewScale,
-    TwistRelation,
+    classify_twist, contrary_pairs, mutually_contrary, reciprocal_matrix, ScrewScale, TwistRelation,
 };
 pub use three_contact::{
     three_contact_closure, three_contact_internal_forces, three_contact_refutes, ThreeContact,

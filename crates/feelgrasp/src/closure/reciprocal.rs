@@ -68,7 +68,12 @@ impl ScrewScale {
     /// there are no points or all coincide, the one case that has no size).
     /// Non-finite points are skipped.
     pub fn of_points(points: &[Vector3<f64>]) -> Self {
-        let finite_points = || points.iter().copied().filter(|p| p.iter().all(|x| x.is_finite()));
+        let finite_points = || {
+            points
+                .iter()
+                .copied()
+                .filter(|p| p.iter().all(|x| x.is_finite()))
+        };
         let center = centroid(finite_points());
         let length = finite_points()
             .map(|p| (p - center).norm())

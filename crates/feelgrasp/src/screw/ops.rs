@@ -126,7 +126,10 @@ mod tests {
             Vector3::new(1.0, 2.0, 2.0) / 3.0,
         );
         let (p2, n2) = (Vector3::new(-1.0, 0.5, 0.0), Vector3::new(0.0, 0.6, 0.8));
-        let g = reciprocal_product(&Screw::line_unchecked(p1, n1), &Screw::line_unchecked(p2, n2));
+        let g = reciprocal_product(
+            &Screw::line_unchecked(p1, n1),
+            &Screw::line_unchecked(p2, n2),
+        );
         assert!((g - (p2 - p1).dot(&n2.cross(&n1))).abs() < 1e-14);
     }
 

@@ -22,7 +22,9 @@ pub fn sphere(angles_deg: &[f64], model: ContactModel, mu: f64, edges: usize) ->
 pub fn frictionless(list: &[([f64; 3], [f64; 3])]) -> Grasp {
     let contacts = list
         .iter()
-        .map(|(p, n)| Contact::new(Vector3::from(*p), Vector3::from(*n), 0.0).expect("a valid contact"))
+        .map(|(p, n)| {
+            Contact::new(Vector3::from(*p), Vector3::from(*n), 0.0).expect("a valid contact")
+        })
         .collect();
     Grasp::new(
         contacts,
