@@ -80,4 +80,8 @@ pub enum QualityError {
         /// The limit.
         limit: usize,
     },
+    /// A singular value decomposition refused a non-finite matrix or did
+    /// not converge.
+    #[error("{0}")]
+    Decomposition(#[from] crate::linalg::LinalgError),
 }

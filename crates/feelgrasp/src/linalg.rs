@@ -9,8 +9,6 @@
 use nalgebra::{DMatrix, DVector, SVD};
 use thiserror::Error;
 
-use crate::error::QualityError;
-
 /// Relative tolerance on singular values: `sigma <= RANK_TOL * sigma_max` is zero.
 pub const RANK_TOL: f64 = 1e-9;
 
@@ -26,7 +24,9 @@ const SVD_EPS: f64 = f64::EPSILON;
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum LinalgError {
     /// An entry of the matrix is NaN or infinite.
-    #[error("the {rows} x {cols} matrix has a non-finite entry at ({row}, {col})")]
+    #[error(
+        "the {rows} x {cols} matrix is not finite: its entry ({row}, {col}) is NaN or infinite"
+    )]
     NonFinite {
         /// Rows of the matrix.
         rows: usize,
@@ -43,20 +43,6 @@ pub enum LinalgError {
         /// The cap, [`SVD_MAX_ITERATIONS`].
         iterations: usize,
     },
-}
-
-impl From<LinalgError> for QualityError {
-    fn from(e: LinalgError) -> Self {
-        match e {
-            LinalgError::NonFinite { .. } => QualityError::Degenerate {
-                what: "a screw or wrench coordinate is not finite",
-            },
-            LinalgError::NotConverged { iterations } => QualityError::NotConverged {
-                method: "the singular value decomposition",
-                iterations,
-            },
-        }
-    }
 }
 
 /// The SVD of `m` (non-empty), singular values largest first, with at most

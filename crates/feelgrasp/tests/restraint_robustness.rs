@@ -13,7 +13,7 @@ use feelgrasp::contact::ContactError;
 use feelgrasp::grasp::{ContactSpec, GraspSpec};
 use feelgrasp::linalg::{rank, row_and_null_space, singular_values, LinalgError};
 use feelgrasp::screw::{contact_screw, Screw, ScrewError, Twist};
-use feelgrasp::{Contact, ContactModel, Grasp, QualityError};
+use feelgrasp::{analyze, AnalysisOptions, Contact, ContactModel, Grasp, QualityError};
 use nalgebra::{DMatrix, Quaternion, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 
@@ -154,7 +154,7 @@ fn screw_analysis_of_non_finite_screws_is_unknown_not_a_hang() {
     let scale = ScrewScale::of_points(&[V3::zeros(), V3::x()]);
     assert!(matches!(
         compatible_twists(&screws, &scale),
-        Err(QualityError::Degenerate { .. })
+        Err(QualityError::Decomposition(LinalgError::NonFinite { .. }))
     ));
     assert_eq!(equilibrium(&screws, &scale), Verdict::Unknown);
     // A hand-built grasp with an overflowing contact point: the wrenches are
@@ -571,4 +571,109 @@ proptest! {
             prop_assert_eq!(&verdicts(&contacts, &[], &pl), &base, "placed by {:?}", pl);
         }
     }
+}
+
+/// The analysis report of a grasp whose wrenches overflow: the figures that
+/// need a decomposition say why they are missing; nothing hangs.
+#[test]
+fn analysis_of_an_overflowing_grasp_reports_errors() {
+    let contacts = vec![
+        Contact::new_unchecked(
+            V3::new(f64::MAX, f64::MAX, 0.0),
+            V3::new(1.0, -1.0, 0.3),
+            0.0,
+        ),
+        Contact::new_unchecked(V3::x(), -V3::x(), 0.0),
+        Contact::new_unchecked(V3::y(), -V3::y(), 0.0),
+    ];
+    let g = Grasp::new(contacts, ContactModel::Frictionless, 8, V3::zeros(), 1.0);
+    let options = AnalysisOptions {
+        screw: true,
+        rank: true,
+        sigma: true,
+        form_closure: true,
+        force_closure: false,
+        exact_cone: false,
+        contact_plane: false,
+        epsilon_l1: false,
+        epsilon_linf: false,
+        volume_l1: false,
+        twist: None,
+    };
+    let out = analyze(&g, &options);
+    assert_eq!(out.rank, None);
+    assert_eq!(out.singular_values, None);
+    assert_eq!(out.repelling_rays, Some(None));
+    assert_eq!(out.equilibrium, Some(Verdict::Unknown));
+    assert_eq!(out.form_closure, Some(Verdict::Unknown));
+    for figure in ["rank:", "singular_values:", "repelling_rays:"] {
+        assert!(
+            out.errors
+                .iter()
+                .any(|e| e.starts_with(figure) && e.contains("not finite")),
+            "{figure} {:?}",
+            out.errors
+        );
+    }
+}
+
+/// The analysis report (what the CLI prints) of the concurrent-lines grasp
+/// and of the same grasp placed far away and small: the same screw verdicts.
+#[test]
+fn analysis_report_verdicts_do_not_depend_on_place_or_size() {
+    let q = V3::new(0.2, -0.1, 0.3);
+    let contacts: Vec<(V3, V3)> = [
+        V3::new(0.0, 0.0, 1.0),
+        V3::new(0.8, 0.0, 0.6),
+        V3::new(0.0, -0.6, 0.8),
+    ]
+    .iter()
+    .zip([0.9, 0.5, 0.7])
+    .map(|(n, r)| (q - n * r, *n))
+    .collect();
+    let report = |pl: &Placement| {
+        let spec = GraspSpec {
+            contacts: contacts
+                .iter()
+                .map(|(p, n)| ContactSpec {
+                    point: pl.point(p).into(),
+                    normal: pl.direction(n).into(),
+                    mu: None,
+                })
+                .collect(),
+            model: Some("frictionless".into()),
+            ..GraspSpec::default()
+        };
+        let w = V3::new(0.3, -0.5, 0.8);
+        let options = AnalysisOptions {
+            twist: Some(pl.twist(&q, &w, &V3::zeros())),
+            ..AnalysisOptions::default()
+        };
+        let out = analyze(&spec.build().unwrap(), &options);
+        (
+            out.contrary_pairs,
+            out.mutually_contrary,
+            out.equilibrium,
+            out.reciprocal_twist_basis.map(|b| b.len()),
+            out.repelling_rays.map(|r| r.map(|r| r.len())),
+            out.twist_relations,
+            out.rank,
+        )
+    };
+    let expected = (
+        Some(vec![]),
+        Some(false),
+        Some(Verdict::No),
+        Some(3),
+        Some(Some(3)),
+        Some(vec![TwistRelation::Reciprocal; 3]),
+        Some(3),
+    );
+    assert_eq!(report(&Placement::identity()), expected);
+    let far = Placement {
+        s: 1e-2,
+        r: UnitQuaternion::from_euler_angles(0.4, -0.2, 1.0),
+        t: V3::new(1e3, 500.0, -800.0),
+    };
+    assert_eq!(report(&far), expected);
 }

@@ -98,8 +98,8 @@ fn for_each_subset(n: usize, k: usize, mut f: impl FnMut(&[usize])) {
 ///
 /// Errors with [`QualityError::TooLarge`] when enumerating the extreme rays
 /// would take more than [`MAX_RAY_CANDIDATES`] candidate supports, and with
-/// [`QualityError::NotConverged`] or [`QualityError::Degenerate`] when a
-/// singular value decomposition fails (non-finite screws).
+/// [`QualityError::Decomposition`] when a singular value decomposition fails
+/// (non-finite screws).
 pub fn compatible_twists(
     screws: &[Screw],
     scale: &ScrewScale,
