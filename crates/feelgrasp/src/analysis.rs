@@ -5,8 +5,8 @@ use nalgebra::{DMatrix, Vector3};
 use serde::Serialize;
 
 use crate::closure::{
-    classify_twist, compatible_twists, contrary_pairs, force_closure_socp, form_closure,
-    reciprocal_matrix, ClosureTest, TwistRelation, Verdict,
+    compatible_twists, contrary_pairs, force_closure_socp, form_closure, mutually_contrary,
+    reciprocal_matrix, ClosureTest, ScrewScale, Verdict,
 };
 use crate::contact::ContactModel;
 use crate::error::QualityError;
@@ -228,26 +228,35 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
     let prepared = quality::GraspWrenches::new(grasp);
     let wrenches = prepared.points();
     if options.rank {
-        out.rank = Some(if frictionless {
+        let r = if frictionless {
             form_closure_rank(grasp)
         } else {
             rank(&DMatrix::from_fn(6, wrenches.len(), |r, k| wrenches[k][r]))
-        });
+        };
+        match r {
+            Ok(r) => out.rank = Some(r),
+            Err(e) => out.errors.push(format!("rank: {e}")),
+        }
     }
+    let scale = ScrewScale::of_grasp(grasp);
     if let Some(t) = &options.twist {
-        out.twist_relations = Some(crate::closure::classify_twist(&grasp.line_screws(), t));
+        out.twist_relations = Some(crate::closure::classify_twist(
+            &grasp.line_screws(),
+            t,
+            &scale,
+        ));
     }
     if options.screw {
         let screws = grasp.line_screws();
-        pairwise(&screws, &mut out);
-        match compatible_twists(&screws) {
+        pairwise(&screws, &scale, &mut out);
+        match compatible_twists(&screws, &scale) {
             Ok(cone) => {
                 out.equilibrium = Some(cone.equilibrium);
                 out.reciprocal_twist_basis = Some(cone.reciprocal_basis.iter().map(six).collect());
                 out.repelling_rays = Some(Some(cone.repelling_rays.iter().map(six).collect()));
             }
             Err(e) => {
-                out.equilibrium = Some(crate::closure::equilibrium(&screws));
+                out.equilibrium = Some(crate::closure::equilibrium(&screws, &scale));
                 out.repelling_rays = Some(None);
                 out.errors.push(format!("repelling_rays: {e}"));
             }
@@ -298,9 +307,13 @@ pub fn analyze(grasp: &Grasp, options: &AnalysisOptions) -> GraspAnalysis {
         (out.volume_l1, out.volume_l1_bounds) = figure("volume_l1", &volume, &mut out.errors);
     }
     if options.sigma {
-        let s = quality::grasp_singular_values(grasp);
-        out.sigma_min = s.last().copied();
-        out.singular_values = Some(s);
+        match quality::grasp_singular_values(grasp) {
+            Ok(s) => {
+                out.sigma_min = s.last().copied();
+                out.singular_values = Some(s);
+            }
+            Err(e) => out.errors.push(format!("singular_values: {e}")),
+        }
     }
     out
 }
@@ -328,14 +341,14 @@ fn figure(
 /// The pairwise screw figures: the reciprocal products and contrary pairs
 /// up to [`MAX_PAIRWISE_CONTACTS`] contacts (beyond, `null` with an entry in
 /// `errors`), and eq. (4) for any number, without listing the pairs.
-fn pairwise(screws: &[Screw], out: &mut GraspAnalysis) {
+fn pairwise(screws: &[Screw], scale: &ScrewScale, out: &mut GraspAnalysis) {
     let k = screws.len();
     if k <= MAX_PAIRWISE_CONTACTS {
         let m = reciprocal_matrix(screws);
         out.reciprocal = Some(Some(
             m.row_iter().map(|r| r.iter().copied().collect()).collect(),
         ));
-        let pairs: Vec<[usize; 2]> = contrary_pairs(screws)
+        let pairs: Vec<[usize; 2]> = contrary_pairs(screws, scale)
             .iter()
             .map(|&(i, j)| [i, j])
             .collect();
@@ -351,17 +364,11 @@ fn pairwise(screws: &[Screw], out: &mut GraspAnalysis) {
         out.errors.push(format!("contrary_pairs: {too_many}"));
         out.reciprocal = Some(None);
         out.contrary_pairs = Some(None);
-        // Contrary is `g < 0` beyond the same tolerance either way round,
-        // so screw i against the later ones decides each pair once.
-        out.mutually_contrary = Some((0..k).all(|i| {
-            classify_twist(&screws[i + 1..], &screws[i])
-                .iter()
-                .all(|r| *r == TwistRelation::Contrary)
-        }));
+        out.mutually_contrary = Some(mutually_contrary(screws, scale));
     }
 }
 
-fn form_closure_rank(grasp: &Grasp) -> usize {
+fn form_closure_rank(grasp: &Grasp) -> Result<usize, crate::linalg::LinalgError> {
     let cols: Vec<_> = grasp
         .contacts
         .iter()

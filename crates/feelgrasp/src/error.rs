@@ -114,4 +114,8 @@ pub enum QualityError {
         /// A proven upper bound of the value.
         upper: f64,
     },
+    /// A singular value decomposition refused a non-finite matrix or did
+    /// not converge.
+    #[error("{0}")]
+    Decomposition(#[from] crate::linalg::LinalgError),
 }

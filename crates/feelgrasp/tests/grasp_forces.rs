@@ -274,7 +274,7 @@ fn forces_balance_sit_in_their_cones_and_do_not_depend_on_frame_or_order() {
 fn grasp_of(contacts: &[ForceContact], model: ContactModel) -> Grasp {
     let cs: Vec<Contact> = contacts
         .iter()
-        .map(|c| Contact::new(c.point, c.normal, c.mu))
+        .map(|c| Contact::new(c.point, c.normal, c.mu).expect("a valid contact"))
         .collect();
     let center = cs.iter().map(|c| c.point).sum::<V>() / cs.len() as f64;
     let l = default_torque_scale(&cs, &center);

@@ -33,7 +33,11 @@ fn three_contact_internal_forces_are_returned_only_when_confirmed() {
         ),
         V::new(-0.7357438845065429, 0.6567703602693233, 0.16532885496163774),
     ];
-    let at = |mu: f64| -> Vec<Contact> { (0..3).map(|i| Contact::new(p[i], n[i], mu)).collect() };
+    let at = |mu: f64| -> Vec<Contact> {
+        (0..3)
+            .map(|i| Contact::new(p[i], n[i], mu).expect("a valid contact"))
+            .collect()
+    };
     let marginal = at(1.3561500554217492);
     match three_contact_internal_forces(&marginal, 8) {
         Ok(f) => assert!(confirms_internal_forces(&marginal, &f, 8), "{f:?}"),
@@ -59,7 +63,7 @@ fn the_confirmation_refuses_forces_off_balance_or_on_a_cone_side() {
         .map(|k| {
             let a = 2.0 * std::f64::consts::PI * k as f64 / 3.0;
             let p = V::new(a.cos(), a.sin(), 0.0);
-            Contact::new(p, -p, 0.5)
+            Contact::new(p, -p, 0.5).expect("a unit normal")
         })
         .collect();
     let squeeze = [0, 1, 2].map(|i| -contacts[i].point);

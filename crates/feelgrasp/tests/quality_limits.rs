@@ -24,7 +24,7 @@ fn sphere_grasp(k: usize, seed: u64) -> Grasp {
             let r = v.norm();
             if r > 1e-3 && r <= 1.0 {
                 let p = v / r;
-                break Contact::new(p, -p, 0.5);
+                break Contact::new(p, -p, 0.5).expect("a unit normal");
             }
         })
         .collect();
@@ -122,12 +122,13 @@ fn more_contacts_than_the_pairwise_limit_list_no_pairs() {
             r.errors
         );
     }
-    // Eq. (4) without the list agrees with the library's own test.
-    let screws = g.line_screws();
-    assert_eq!(
-        r.mutually_contrary,
-        Some(feelgrasp::closure::mutually_contrary(&screws))
-    );
+    // Eq. (4) is still decided without the list: false here, since the
+    // exact product of two unit lines, g = (p2 - p1) . (n2 x n1), is zero
+    // for any two contacts on the sphere (their normals meet at its centre).
+    let c = &g.contacts;
+    let g01 = (c[1].point - c[0].point).dot(&c[1].normal.cross(&c[0].normal));
+    assert!(g01.abs() < 1e-12, "{g01}");
+    assert_eq!(r.mutually_contrary, Some(false));
 }
 
 #[test]
