@@ -1,7 +1,7 @@
 //! The whole analysis: shape classes, symmetry, built-ins, invariance, and a
 //! real mesh from outside the project checked against an independent tool.
 
-use feelgrasp::object::shape::ShapeClass;
+use feelgrasp::object::shape::{GrossShape, ShapeClass};
 use feelgrasp::object::{analyze, builtins, io, primitives, AnalyzeOptions, LoadOptions};
 use nalgebra::{Rotation3, Vector3};
 
@@ -28,6 +28,44 @@ fn zingg_classes_of_boxes() {
         assert!((a.shape_class.p - s[1] / s[0]).abs() < 1e-9);
         assert!((a.shape_class.q - s[2] / s[1]).abs() < 1e-9);
     }
+}
+
+#[test]
+fn the_papers_gross_categories_of_everyday_boxes() {
+    // (size in mm, Zingg's class, the paper's category). A box's
+    // equivalent-ellipsoid ratios are its side ratios: the domino has
+    // p = 0.5, q = 0.29, the Jenga block p = 0.33, q = 0.6, both blades in
+    // Zingg's terms and flat to a hand; a pencil-sized rod is elongated.
+    for (size, class, category) in [
+        ((48.0, 24.0, 7.0), ShapeClass::Bladed, GrossShape::Flat),
+        ((75.0, 25.0, 15.0), ShapeClass::Bladed, GrossShape::Flat),
+        (
+            (7.0, 175.0, 7.0),
+            ShapeClass::Elongated,
+            GrossShape::Elongated,
+        ),
+        ((85.0, 54.0, 0.8), ShapeClass::Bladed, GrossShape::Flat),
+        ((120.0, 120.0, 10.0), ShapeClass::Flat, GrossShape::Flat),
+        ((40.0, 40.0, 40.0), ShapeClass::Round, GrossShape::Round),
+        ((50.0, 40.0, 45.0), ShapeClass::Round, GrossShape::Round),
+    ] {
+        let s = Vector3::new(size.0, size.1, size.2) * 1e-3;
+        let b = primitives::box_mesh(s, 1).unwrap();
+        let a = analyze(&b, &opts()).unwrap();
+        assert_eq!(a.shape_class.class, class, "{size:?}");
+        assert_eq!(a.shape_class.category, category, "{size:?}");
+    }
+    // A fine sphere is round, a pencil-like cylinder elongated.
+    let s = primitives::icosphere(0.03, 3).unwrap();
+    assert_eq!(
+        analyze(&s, &opts()).unwrap().shape_class.category,
+        GrossShape::Round
+    );
+    let c = primitives::cylinder(0.004, 0.17, 24, 4).unwrap();
+    assert_eq!(
+        analyze(&c, &opts()).unwrap().shape_class.category,
+        GrossShape::Elongated
+    );
 }
 
 #[test]
@@ -132,6 +170,17 @@ fn open_mesh_gets_hull_estimates_and_a_surface_analysis() {
     );
     assert!(a.holes.is_empty() && a.necks.is_empty());
     assert!(!a.patches.is_empty());
+    // Sections and skeleton are empty, not missing (docs/cli.md).
+    assert!(a.sections.is_empty());
+    let v = serde_json::to_value(&a).unwrap();
+    assert_eq!(
+        v["skeleton"]["nodes"],
+        serde_json::json!([]),
+        "{}",
+        v["skeleton"]
+    );
+    assert_eq!(v["skeleton"]["edges"], serde_json::json!([]));
+    assert_eq!(v["skeleton"]["cycles"], 0);
 }
 
 /// `Moon.stl` and `Star.stl` ship in the numpy-stl 3.1.2 source

@@ -121,8 +121,8 @@ pub fn report(a: &Analysis) -> String {
     let c = &a.shape_class;
     let _ = writeln!(
         s,
-        "class {:?} (p = {:.3}, q = {:.3}; semi-axes {:.4} {:.4} {:.4} m)",
-        c.class, c.p, c.q, c.semi_axes[0], c.semi_axes[1], c.semi_axes[2]
+        "shape {:?} (Zingg class {:?}: p = {:.3}, q = {:.3}; semi-axes {:.4} {:.4} {:.4} m)",
+        c.category, c.class, c.p, c.q, c.semi_axes[0], c.semi_axes[1], c.semi_axes[2]
     );
     let genus = a.genus.map_or("undefined".to_string(), |g| g.to_string());
     let _ = writeln!(

@@ -126,8 +126,9 @@ pub struct Analysis {
     pub symmetry: Symmetry,
     /// Cross-section profiles along e1, e2 and e3.
     pub sections: Vec<SectionProfile>,
-    /// Curve skeleton along e1.
-    pub skeleton: Option<Skeleton>,
+    /// Curve skeleton along e1; empty (no nodes, no edges) when the
+    /// surface is open.
+    pub skeleton: Skeleton,
     /// Necks along e1.
     pub necks: Vec<Neck>,
     /// Holes.
@@ -219,7 +220,8 @@ pub fn analyze(mesh: &Mesh, opts: &AnalyzeOptions) -> Result<Analysis> {
         opts.seed,
     );
     // Sections, skeleton, necks and holes need a closed surface.
-    let (mut profile, mut skel, mut necks, mut holes) = (Vec::new(), None, Vec::new(), Vec::new());
+    let mut skel = Skeleton::empty(axes[0]);
+    let (mut profile, mut necks, mut holes) = (Vec::new(), Vec::new(), Vec::new());
     if top.closed {
         let mut candidates = Vec::new();
         for (k, axis) in axes.iter().enumerate() {
@@ -232,7 +234,7 @@ pub fn analyze(mesh: &Mesh, opts: &AnalyzeOptions) -> Result<Analysis> {
                 levels: g.profile(),
             });
             if k == 0 {
-                skel = Some(g.skeleton());
+                skel = g.skeleton();
                 necks = g.necks(opts.neck_ratio);
             }
         }

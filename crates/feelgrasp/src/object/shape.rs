@@ -7,6 +7,19 @@
 //! `p = a2/a1` and `q = a3/a2` and Zingg's threshold 2/3:
 //! round (p > 2/3, q > 2/3), flat (p > 2/3, q <= 2/3),
 //! elongated (p <= 2/3, q > 2/3), bladed (both <= 2/3).
+//!
+//! The paper describes an object by three gross categories only, round,
+//! elongated and flat (Bajcsy, McCarthy and Trinkle, "Feeling by
+//! Grasping", 1984): [`GrossShape`] maps Zingg's four classes onto them.
+//! Zingg's round, elongated and flat keep their names; a bladed object
+//! (long, middle and short extents all distinct) is **flat**, because its
+//! short extent is distinctly shorter than its middle one (`q <= 2/3`): it
+//! has two broad faces and is taken across its thickness, like a disc. Only
+//! a compact cross-section (`q > 2/3`) makes a long object elongated. A
+//! domino (48 x 24 x 7 mm: p = 0.5, q = 0.29) and a Jenga block
+//! (75 x 25 x 15 mm: p = 0.33, q = 0.6) are flat; a pencil (q = 1) is
+//! elongated. Comparing the two ratios instead (flat when `q < p`) would
+//! call the Jenga block elongated.
 
 use serde::Serialize;
 
@@ -29,11 +42,36 @@ pub enum ShapeClass {
     Bladed,
 }
 
+/// The paper's gross category (Bajcsy, McCarthy and Trinkle 1984).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GrossShape {
+    /// All three extents alike.
+    Round,
+    /// One long extent over a compact cross-section (`q > 2/3 >= p`).
+    Elongated,
+    /// A distinctly short extent (`q <= 2/3`): discs and blades.
+    Flat,
+}
+
+impl GrossShape {
+    /// The category of a Zingg class (see the module's documentation).
+    pub fn of(class: ShapeClass) -> GrossShape {
+        match class {
+            ShapeClass::Round => GrossShape::Round,
+            ShapeClass::Elongated => GrossShape::Elongated,
+            ShapeClass::Flat | ShapeClass::Bladed => GrossShape::Flat,
+        }
+    }
+}
+
 /// The class and the figures it came from.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct ShapeDescription {
-    /// The class.
+    /// Zingg's class.
     pub class: ShapeClass,
+    /// The paper's gross category: round, elongated or flat.
+    pub category: GrossShape,
     /// Equivalent-ellipsoid semi-axes `a1 >= a2 >= a3` (m), along the
     /// principal axes `e1, e2, e3`.
     pub semi_axes: [f64; 3],
@@ -66,6 +104,7 @@ pub fn classify(m: &MassProperties) -> ShapeDescription {
     };
     ShapeDescription {
         class,
+        category: GrossShape::of(class),
         semi_axes: a,
         p,
         q,

@@ -148,6 +148,19 @@ pub struct Skeleton {
     pub cycles: usize,
 }
 
+impl Skeleton {
+    /// The skeleton with no nodes and no edges along `axis`: what an open
+    /// surface, which has no sections, gets.
+    pub fn empty(axis: Vector3<f64>) -> Skeleton {
+        Skeleton {
+            axis,
+            nodes: Vec::new(),
+            edges: Vec::new(),
+            cycles: 0,
+        }
+    }
+}
+
 impl ReebGraph {
     fn lp(&self, node: usize) -> &sections::SectionLoop {
         let (i, j) = self.loop_nodes[node];
