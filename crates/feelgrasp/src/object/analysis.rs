@@ -49,7 +49,7 @@ impl Default for AnalyzeOptions {
             weld_relative: 1e-9,
             section_levels: 64,
             neck_ratio: 0.6,
-            symmetry_tolerance: 0.02,
+            symmetry_tolerance: 0.01,
             symmetry_samples: 256,
             seed: 0,
             patches: PatchOptions::default(),
@@ -195,30 +195,22 @@ pub fn analyze(mesh: &Mesh, opts: &AnalyzeOptions) -> Result<Analysis> {
         .map(|&v| (mesh.vertices[v as usize] - com).norm())
         .fold(0.0, f64::max);
     let query = MeshQuery::unsigned(&mesh)?;
-    let principal = symmetry::align_degenerate_axes(
+    let sym_test = symmetry::SymmetryTest::new(
         &mesh,
+        &table,
         &query,
         &com,
-        &mp.principal_axes,
-        &mp.covariance_eigenvalues,
         opts.symmetry_tolerance,
         opts.symmetry_samples,
         opts.seed,
     );
+    let principal = sym_test.align_axes(&mp.principal_axes, &mp.covariance_eigenvalues);
     let axes: [Vector3<f64>; 3] = [
         principal.column(0).into(),
         principal.column(1).into(),
         principal.column(2).into(),
     ];
-    let sym = symmetry::symmetry(
-        &mesh,
-        &query,
-        &com,
-        &principal,
-        opts.symmetry_tolerance,
-        opts.symmetry_samples,
-        opts.seed,
-    );
+    let sym = sym_test.symmetry(&principal);
     // Sections, skeleton, necks and holes need a closed surface.
     let mut skel = Skeleton::empty(axes[0]);
     let (mut profile, mut necks, mut holes) = (Vec::new(), Vec::new(), Vec::new());
