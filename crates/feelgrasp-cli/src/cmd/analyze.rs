@@ -32,6 +32,10 @@ pub struct AnalyzeArgs {
     /// Most contact sites listed.
     #[arg(long, default_value_t = 200)]
     pub max_sites: usize,
+    /// Most resting poses listed (after merging alike poses and dropping
+    /// those below 1 % probability).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_poses: Option<u64>,
     /// Seed of the random surface samples (symmetry test).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -61,6 +65,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
     };
     opts.sites.spacing = args.site_spacing;
     opts.sites.max_sites = args.max_sites;
+    opts.resting.max_poses = args.max_poses.map(|n| n as usize);
     let analysis = object::analyze(&mesh, &opts).map_err(bad)?;
     let text = if args.json || args.output.is_some() {
         let mut s = serde_json::to_string_pretty(&analysis)?;
@@ -203,14 +208,22 @@ pub fn report(a: &Analysis) -> String {
             c.score
         );
     }
-    let _ = writeln!(s, "resting poses: {}", a.resting_poses.len());
+    let d = &a.resting_poses_dropped;
+    let _ = writeln!(
+        s,
+        "resting poses: {} ({} less likely dropped, total probability {:.3})",
+        a.resting_poses.len(),
+        d.count,
+        d.probability
+    );
     for p in a.resting_poses.iter().take(3) {
         let _ = writeln!(
             s,
-            "  on facet with normal {}: probability {:.3}, centre of mass {:.4} m high",
+            "  on facet with normal {}: probability {:.3}, centre of mass {:.4} m high, {} alike facets",
             v3(&p.facet_normal),
             p.probability,
-            p.com_height
+            p.com_height,
+            p.equivalent_facets
         );
     }
     s

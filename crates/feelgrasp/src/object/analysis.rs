@@ -11,6 +11,7 @@ use super::error::{invalid, ObjectError, Result};
 use super::mass::{self, MassProperties, DEFAULT_DENSITY};
 use super::patches::{self, Patch, PatchOptions};
 use super::queries::MeshQuery;
+use super::resting::merge::{self as pose_merge, DroppedPoses, RestingOptions};
 use super::resting::{self, RestingPose};
 use super::shape::{self, ShapeDescription};
 use super::sites::{self, ContactSite, SiteOptions};
@@ -40,6 +41,8 @@ pub struct AnalyzeOptions {
     pub patches: PatchOptions,
     /// Contact sites.
     pub sites: SiteOptions,
+    /// Merging and pruning of the resting poses.
+    pub resting: RestingOptions,
 }
 
 impl Default for AnalyzeOptions {
@@ -54,6 +57,7 @@ impl Default for AnalyzeOptions {
             seed: 0,
             patches: PatchOptions::default(),
             sites: SiteOptions::default(),
+            resting: RestingOptions::default(),
         }
     }
 }
@@ -139,8 +143,12 @@ pub struct Analysis {
     pub patches: Vec<Patch>,
     /// Candidate contact sites, best first.
     pub contact_sites: Vec<ContactSite>,
-    /// Stable resting poses, most likely first.
+    /// Stable resting poses, merged up to symmetry and a small angle, most
+    /// likely first.
     pub resting_poses: Vec<RestingPose>,
+    /// The merged poses dropped below the probability floor or beyond
+    /// `max_poses`.
+    pub resting_poses_dropped: DroppedPoses,
     /// Index of the default resting pose (the most likely).
     pub default_pose: Option<usize>,
     /// What the checks found and repaired.
@@ -248,7 +256,7 @@ pub fn analyze(mesh: &Mesh, opts: &AnalyzeOptions) -> Result<Analysis> {
         .fold(0.0, f64::max);
     let pts = patches::segment(&mesh, &table, &curv, max_radius, &opts.patches);
     let site_list = sites::contact_sites(&mesh, &pts, &opts.sites);
-    let poses = resting::resting_poses(&mesh, &com)?;
+    let poses = pose_merge::resting_pose_classes(&mesh, &com, Some(&sym), &opts.resting)?;
     let (lo, hi) = mesh.bounds();
     Ok(Analysis {
         name: mesh.name.clone(),
@@ -281,8 +289,9 @@ pub fn analyze(mesh: &Mesh, opts: &AnalyzeOptions) -> Result<Analysis> {
         },
         patches: pts,
         contact_sites: site_list,
-        default_pose: (!poses.is_empty()).then_some(0),
-        resting_poses: poses,
+        default_pose: (!poses.poses.is_empty()).then_some(0),
+        resting_poses: poses.poses,
+        resting_poses_dropped: poses.dropped,
         mesh_report: report,
     })
 }

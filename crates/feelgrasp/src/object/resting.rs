@@ -18,6 +18,8 @@ use super::error::{ObjectError, Result};
 use super::topology::UnionFind;
 use super::Mesh;
 
+pub mod merge;
+
 /// Hull vertices and faces.
 type Hull = (Vec<Vector3<f64>>, Vec<[u32; 3]>);
 
@@ -132,10 +134,16 @@ pub struct RestingPose {
     pub stability_margin: f64,
     /// Relative likelihood among the stable poses (they sum to 1): the
     /// solid angle of this facet and of every unstable facet that rolls
-    /// onto it.
+    /// onto it, over 4π; for a merged pose, summed over its facets.
     pub probability: f64,
-    /// Solid angle of the facet itself seen from the centre of mass (sr).
+    /// Solid angle of the facet itself seen from the centre of mass (sr);
+    /// for a merged pose, summed over its facets.
     pub solid_angle: f64,
+    /// How many stable facets this pose stands for: 1, or more when poses
+    /// alike up to the object's symmetry or a small angle were merged
+    /// ([`merge::resting_pose_classes`]); the facet, rotation and heights
+    /// are those of the most likely of them.
+    pub equivalent_facets: usize,
 }
 
 impl RestingPose {
@@ -166,9 +174,78 @@ fn seg_dist(p: Vector3<f64>, a: Vector3<f64>, b: Vector3<f64>) -> f64 {
     (p - (a + d * t)).norm()
 }
 
-/// Stable resting poses of a solid with centre of mass `com`, most likely
-/// first.
+/// A facet of the convex hull the object can rest on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StableFacet {
+    /// Outward unit normal (object frame).
+    pub normal: Vector3<f64>,
+    /// Area (m^2).
+    pub area: f64,
+    /// A point of the facet.
+    pub point: Vector3<f64>,
+    /// Distance from the centre of mass's projection to the facet's edge (m).
+    pub margin: f64,
+    /// The facet's own solid angle seen from the centre of mass (sr).
+    pub solid_angle: f64,
+    /// Its probability: its solid angle and those of the unstable facets
+    /// that roll onto it, over their total.
+    pub probability: f64,
+}
+
+impl StableFacet {
+    /// Height of the centre of mass `com` above the table in this pose (m).
+    pub fn com_height(&self, com: &Vector3<f64>) -> f64 {
+        (com - self.point).dot(&self.normal).abs()
+    }
+
+    /// The pose resting on this facet, standing for `count` facets of
+    /// total probability `probability` and solid angle `solid_angle`.
+    pub fn pose(
+        &self,
+        com: &Vector3<f64>,
+        probability: f64,
+        solid_angle: f64,
+        count: usize,
+    ) -> RestingPose {
+        let rot = Rotation3::rotation_between(&self.normal, &-Vector3::z()).unwrap_or_else(|| {
+            Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+        });
+        let r = *rot.matrix();
+        let rc = r * com;
+        let height = (r * (com - self.point)).z;
+        RestingPose {
+            facet_normal: self.normal,
+            facet_area: self.area,
+            rotation: [
+                [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
+                [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
+                [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
+            ],
+            translation: Vector3::new(-rc.x, -rc.y, height - rc.z),
+            com_height: height,
+            stability_margin: self.margin,
+            probability,
+            solid_angle,
+            equivalent_facets: count,
+        }
+    }
+}
+
+/// Stable resting poses of a solid with centre of mass `com`, one per
+/// stable facet of the hull, most likely first. See
+/// [`merge::resting_pose_classes`] for poses merged up to symmetry.
 pub fn resting_poses(mesh: &Mesh, com: &Vector3<f64>) -> Result<Vec<RestingPose>> {
+    let mut poses: Vec<RestingPose> = stable_facets(mesh, com)?
+        .iter()
+        .map(|f| f.pose(com, f.probability, f.solid_angle, 1))
+        .collect();
+    poses.sort_by(|a, b| b.probability.total_cmp(&a.probability));
+    Ok(poses)
+}
+
+/// The stable facets of the convex hull of `mesh` with their probabilities
+/// (Goldberg et al. 1999), in the hull's order; linear in the hull's size.
+pub fn stable_facets(mesh: &Mesh, com: &Vector3<f64>) -> Result<Vec<StableFacet>> {
     let hull = convex_hull(mesh)?;
     let nf = hull.faces.len();
     let size = hull.diagonal();
@@ -299,32 +376,19 @@ pub fn resting_poses(mesh: &Mesh, com: &Vector3<f64>) -> Result<Vec<RestingPose>
         }
     }
     let total: f64 = mass.iter().sum();
-    let mut poses = Vec::new();
+    let mut out = Vec::new();
     for (i, f) in info.iter().enumerate() {
         if f.unstable || f.area <= 0.0 {
             continue;
         }
-        let rot = Rotation3::rotation_between(&f.normal, &-Vector3::z()).unwrap_or_else(|| {
-            Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
-        });
-        let r = *rot.matrix();
-        let rc = r * com;
-        let height = (r * (com - f.x0)).z;
-        poses.push(RestingPose {
-            facet_normal: f.normal,
-            facet_area: f.area,
-            rotation: [
-                [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
-                [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
-                [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
-            ],
-            translation: Vector3::new(-rc.x, -rc.y, height - rc.z),
-            com_height: height,
-            stability_margin: f.margin,
-            probability: mass[i] / total.max(f64::MIN_POSITIVE),
+        out.push(StableFacet {
+            normal: f.normal,
+            area: f.area,
+            point: f.x0,
+            margin: f.margin,
             solid_angle: f.omega,
+            probability: mass[i] / total.max(f64::MIN_POSITIVE),
         });
     }
-    poses.sort_by(|a, b| b.probability.total_cmp(&a.probability));
-    Ok(poses)
+    Ok(out)
 }
