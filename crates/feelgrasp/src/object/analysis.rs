@@ -31,7 +31,8 @@ pub struct AnalyzeOptions {
     pub section_levels: usize,
     /// Neck threshold: area at most this times the smaller neighbouring peak.
     pub neck_ratio: f64,
-    /// Symmetry tolerance relative to L.
+    /// Symmetry tolerance relative to L, on the 90th percentile of the
+    /// moved samples' distances (raised to twice the facets' sagitta).
     pub symmetry_tolerance: f64,
     /// Surface samples used by the symmetry test.
     pub symmetry_samples: usize,
