@@ -3,7 +3,8 @@
 //! 12-triangle cube; no symmetry on asymmetric solids; the same answers
 //! after a rigid motion.
 
-use feelgrasp::object::symmetry::{AxisSymmetry, Symmetry};
+use feelgrasp::object::symmetry::{self, AxisSymmetry, Symmetry};
+use feelgrasp::object::topology::EdgeTable;
 use feelgrasp::object::{analyze, primitives, AnalyzeOptions, Mesh};
 use nalgebra::{Rotation3, Vector3};
 use std::f64::consts::PI;
@@ -207,6 +208,30 @@ fn a_faceted_ten_tooth_gear_is_ten_fold_with_its_mirror_planes() {
             assert!(s.central);
         }
     }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_symmetry() {
+    let g = gear(10, true);
+    let a = analyze(&g, &AnalyzeOptions { seed: 3, ..opts() }).unwrap();
+    let b = analyze(&g, &AnalyzeOptions { seed: 3, ..opts() }).unwrap();
+    assert_eq!(a.symmetry, b.symmetry);
+}
+
+#[test]
+fn the_facets_sagitta_of_a_polygonal_cylinder_is_that_of_its_chords() {
+    // A regular n-gon of radius R stands R (1 - cos(π/n)) off its circle;
+    // the side is 5/6 of the surface, so the 90th percentile is the side's.
+    let r = 0.2;
+    for n in [24, 64] {
+        let c = primitives::cylinder(r, 1.0, n, 3).unwrap();
+        let s = symmetry::faceting_sagitta(&c, &EdgeTable::new(&c));
+        let exact = r * (1.0 - (PI / n as f64).cos());
+        assert!((s - exact).abs() < 0.01 * exact, "{n}: {s} vs {exact}");
+    }
+    // A box's edges are features, not faceting.
+    let b = primitives::box_mesh(Vector3::new(0.3, 0.2, 0.1), 3).unwrap();
+    assert_eq!(symmetry::faceting_sagitta(&b, &EdgeTable::new(&b)), 0.0);
 }
 
 #[test]
