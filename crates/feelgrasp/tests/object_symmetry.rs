@@ -153,10 +153,9 @@ fn irregular_tetrahedron() -> Mesh {
     m
 }
 
-/// A 60 mm puck, 12 mm thick, whose rim is a 20-gon with its corners at
+/// A 60 mm puck, 12 mm thick, whose rim is an `n`-gon with its corners at
 /// irregular angles (on the circle): round, but no two facets alike.
-fn coarse_puck() -> Mesh {
-    let n = 20;
+fn coarse_puck(n: usize) -> Mesh {
     let pts: Vec<[f64; 2]> = (0..n)
         .map(|i| {
             let a = (i as f64 + 0.3 * jitter(100 + i)) * 2.0 * PI / n as f64;
@@ -276,18 +275,21 @@ fn low_poly_prisms_are_n_fold_not_of_revolution() {
 
 #[test]
 fn a_coarse_irregular_puck_is_round_within_its_faceting() {
-    // The rim's facets stand up to 0.03 (1 - cos 12.6°) = 0.7 mm off the
-    // circle, more than 2 % of L = 30.6 mm over a tenth of the surface:
-    // the tolerance rises to twice the facets' sagitta.
-    let p = coarse_puck();
-    let a = analyze(&p, &opts()).unwrap();
-    let s = &a.symmetry;
-    let z = about(s, &Vector3::z());
-    assert!(z.revolution && z.mirror_plane && s.central, "{s:?}");
-    assert!(
-        s.faceting > 0.005 && s.tolerance == 2.0 * s.faceting,
-        "{s:?}"
-    );
+    // The rim's facets (16 to 20 of them, turning by about 13° to 29°)
+    // stand about 0.5 mm off the circle (1.5 % to 1.8 % of L = 30.6 mm) on
+    // a quarter of the surface: more than the 1 % floor, so the tolerance
+    // rises to twice the facets' sagitta. (Against the worst sample and
+    // 2 % of L, the 16- and 18-gons were not round.)
+    for n in [16, 18, 20] {
+        let a = analyze(&coarse_puck(n), &opts()).unwrap();
+        let s = &a.symmetry;
+        let z = about(s, &Vector3::z());
+        assert!(z.revolution && z.mirror_plane && s.central, "{n}: {s:?}");
+        assert!(
+            s.faceting > 0.01 && s.tolerance == 2.0 * s.faceting,
+            "{n}: {s:?}"
+        );
+    }
 }
 
 #[test]
@@ -329,7 +331,7 @@ fn symmetry_is_invariant_under_rigid_motion() {
     for m in [
         gear(10, true),
         gear(7, false),
-        coarse_puck(),
+        coarse_puck(18),
         primitives::cylinder(0.02, 0.05, 6, 1).unwrap(),
         primitives::box_mesh(Vector3::new(0.03, 0.02, 0.01), 1).unwrap(),
         bumped_box(),
