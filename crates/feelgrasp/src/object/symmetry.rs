@@ -197,24 +197,48 @@ impl<'a> SymmetryTest<'a> {
         quantile(&mut d, QUANTILE)
     }
 
+    /// The misfit of `t` when it is within the tolerance, else `None`,
+    /// found out as soon as more samples lie beyond the tolerance than the
+    /// quantile allows.
+    fn fit_within(&self, t: &Matrix3<f64>) -> Option<f64> {
+        let n = self.points.len();
+        if n == 0 {
+            return None;
+        }
+        let rank = ((QUANTILE * n as f64).ceil() as usize).clamp(1, n);
+        let allowed = n - rank;
+        let c = self.centre;
+        let mut d = Vec::with_capacity(n);
+        let mut beyond = 0;
+        for p in &self.points {
+            let x = self.query.distance(&(t * (p - c) + c)) / self.scale;
+            if x > self.tolerance {
+                beyond += 1;
+                if beyond > allowed {
+                    return None;
+                }
+            }
+            d.push(x);
+        }
+        Some(quantile(&mut d, QUANTILE))
+    }
+
     /// Whether `t` maps the object onto itself.
     pub fn holds(&self, t: &Matrix3<f64>) -> bool {
-        !self.points.is_empty() && self.misfit(t) <= self.tolerance
+        self.fit_within(t).is_some()
     }
 
     /// The largest `n <= MAX_ORDER` with a turn of `2π/n` about `axis` a
-    /// symmetry, and its misfit; `(1, misfit of a half turn)` when none.
+    /// symmetry, and its misfit; `(1, ∞)` when none.
     pub fn rotational_order(&self, axis: &Vector3<f64>) -> (u32, f64) {
         let u = Unit::new_normalize(*axis);
-        let mut last = f64::INFINITY;
         for n in (2..=MAX_ORDER).rev() {
-            let m = self.misfit(Rotation3::from_axis_angle(&u, 2.0 * PI / n as f64).matrix());
-            if m <= self.tolerance && !self.points.is_empty() {
+            let turn = Rotation3::from_axis_angle(&u, 2.0 * PI / n as f64);
+            if let Some(m) = self.fit_within(turn.matrix()) {
                 return (n, m);
             }
-            last = m;
         }
-        (1, last)
+        (1, f64::INFINITY)
     }
 
     /// The symmetries about the columns of `axes` (unit).
@@ -296,6 +320,11 @@ impl<'a> SymmetryTest<'a> {
         // to 0.5° then 0.05°.
         let step = 5f64.to_radians();
         let grid: Vec<f64> = (0..36).map(|k| fit(k as f64 * step)).collect();
+        if grid.iter().all(|&g| g <= self.tolerance) {
+            // Every plane through the kept axis is a mirror (a solid of
+            // revolution): any pair will do.
+            return *axes;
+        }
         let mut minima: Vec<(f64, f64)> = (0..36)
             .filter(|&k| grid[k] <= grid[(k + 35) % 36] && grid[k] <= grid[(k + 1) % 36])
             .map(|k| (grid[k], k as f64 * step))
@@ -306,9 +335,10 @@ impl<'a> SymmetryTest<'a> {
         let l = self.scale;
         for &(f0, t0) in &minima {
             let mut m = (f0, t0);
+            // The grid point is within half a step of the minimum.
             for fine in [step / 10.0, step / 100.0] {
                 let c = m.1;
-                for k in -10..=10 {
+                for k in -5..=5 {
                     let t = c + k as f64 * fine;
                     let f = fit(t);
                     if f < m.0 {
