@@ -11,6 +11,7 @@ use super::error::{invalid, ObjectError, Result};
 use super::mass::{self, MassProperties, DEFAULT_DENSITY};
 use super::patches::{self, Patch, PatchOptions};
 use super::queries::MeshQuery;
+use super::resting::merge::{self as pose_merge, DroppedPoses, RestingOptions};
 use super::resting::{self, RestingPose};
 use super::shape::{self, ShapeDescription};
 use super::sites::{self, ContactSite, SiteOptions};
@@ -30,7 +31,8 @@ pub struct AnalyzeOptions {
     pub section_levels: usize,
     /// Neck threshold: area at most this times the smaller neighbouring peak.
     pub neck_ratio: f64,
-    /// Symmetry tolerance relative to L.
+    /// Symmetry tolerance relative to L, on the 90th percentile of the
+    /// moved samples' distances (raised to twice the facets' sagitta).
     pub symmetry_tolerance: f64,
     /// Surface samples used by the symmetry test.
     pub symmetry_samples: usize,
@@ -40,6 +42,8 @@ pub struct AnalyzeOptions {
     pub patches: PatchOptions,
     /// Contact sites.
     pub sites: SiteOptions,
+    /// Merging and pruning of the resting poses.
+    pub resting: RestingOptions,
 }
 
 impl Default for AnalyzeOptions {
@@ -49,11 +53,12 @@ impl Default for AnalyzeOptions {
             weld_relative: 1e-9,
             section_levels: 64,
             neck_ratio: 0.6,
-            symmetry_tolerance: 0.02,
+            symmetry_tolerance: 0.01,
             symmetry_samples: 256,
             seed: 0,
             patches: PatchOptions::default(),
             sites: SiteOptions::default(),
+            resting: RestingOptions::default(),
         }
     }
 }
@@ -126,8 +131,9 @@ pub struct Analysis {
     pub symmetry: Symmetry,
     /// Cross-section profiles along e1, e2 and e3.
     pub sections: Vec<SectionProfile>,
-    /// Curve skeleton along e1.
-    pub skeleton: Option<Skeleton>,
+    /// Curve skeleton along e1; empty (no nodes, no edges) when the
+    /// surface is open.
+    pub skeleton: Skeleton,
     /// Necks along e1.
     pub necks: Vec<Neck>,
     /// Holes.
@@ -138,8 +144,12 @@ pub struct Analysis {
     pub patches: Vec<Patch>,
     /// Candidate contact sites, best first.
     pub contact_sites: Vec<ContactSite>,
-    /// Stable resting poses, most likely first.
+    /// Stable resting poses, merged up to symmetry and a small angle, most
+    /// likely first.
     pub resting_poses: Vec<RestingPose>,
+    /// The merged poses dropped below the probability floor or beyond
+    /// `max_poses`.
+    pub resting_poses_dropped: DroppedPoses,
     /// Index of the default resting pose (the most likely).
     pub default_pose: Option<usize>,
     /// What the checks found and repaired.
@@ -196,32 +206,25 @@ pub fn analyze(mesh: &Mesh, opts: &AnalyzeOptions) -> Result<Analysis> {
         .map(|&v| (mesh.vertices[v as usize] - com).norm())
         .fold(0.0, f64::max);
     let query = MeshQuery::unsigned(&mesh)?;
-    let principal = symmetry::align_degenerate_axes(
+    let sym_test = symmetry::SymmetryTest::new(
         &mesh,
+        &table,
         &query,
         &com,
-        &mp.principal_axes,
-        &mp.covariance_eigenvalues,
         opts.symmetry_tolerance,
         opts.symmetry_samples,
         opts.seed,
     );
+    let principal = sym_test.align_axes(&mp.principal_axes, &mp.covariance_eigenvalues);
     let axes: [Vector3<f64>; 3] = [
         principal.column(0).into(),
         principal.column(1).into(),
         principal.column(2).into(),
     ];
-    let sym = symmetry::symmetry(
-        &mesh,
-        &query,
-        &com,
-        &principal,
-        opts.symmetry_tolerance,
-        opts.symmetry_samples,
-        opts.seed,
-    );
+    let sym = sym_test.symmetry(&principal);
     // Sections, skeleton, necks and holes need a closed surface.
-    let (mut profile, mut skel, mut necks, mut holes) = (Vec::new(), None, Vec::new(), Vec::new());
+    let mut skel = Skeleton::empty(axes[0]);
+    let (mut profile, mut necks, mut holes) = (Vec::new(), Vec::new(), Vec::new());
     if top.closed {
         let mut candidates = Vec::new();
         for (k, axis) in axes.iter().enumerate() {
@@ -234,7 +237,7 @@ pub fn analyze(mesh: &Mesh, opts: &AnalyzeOptions) -> Result<Analysis> {
                 levels: g.profile(),
             });
             if k == 0 {
-                skel = Some(g.skeleton());
+                skel = g.skeleton();
                 necks = g.necks(opts.neck_ratio);
             }
         }
@@ -256,7 +259,7 @@ pub fn analyze(mesh: &Mesh, opts: &AnalyzeOptions) -> Result<Analysis> {
         .fold(0.0, f64::max);
     let pts = patches::segment(&mesh, &table, &curv, max_radius, &opts.patches);
     let site_list = sites::contact_sites(&mesh, &pts, &opts.sites);
-    let poses = resting::resting_poses(&mesh, &com)?;
+    let poses = pose_merge::resting_pose_classes(&mesh, &com, Some(&sym), &opts.resting)?;
     let (lo, hi) = mesh.bounds();
     let analysis = Analysis {
         name: mesh.name.clone(),
@@ -289,8 +292,9 @@ pub fn analyze(mesh: &Mesh, opts: &AnalyzeOptions) -> Result<Analysis> {
         },
         patches: pts,
         contact_sites: site_list,
-        default_pose: (!poses.is_empty()).then_some(0),
-        resting_poses: poses,
+        default_pose: (!poses.poses.is_empty()).then_some(0),
+        resting_poses: poses.poses,
+        resting_poses_dropped: poses.dropped,
         mesh_report: report,
         warnings: check::warnings(&mesh),
     };
