@@ -22,12 +22,14 @@
 pub mod actuation;
 pub mod builtin;
 pub mod collision;
+pub mod contact_point;
 pub mod dh;
 pub mod error;
 pub mod fk;
 pub mod force_feasibility;
 pub mod ik_dls;
 pub mod ik_pamh;
+pub mod ik_surface;
 pub mod inertia;
 pub mod jacobian;
 pub mod mesh;
@@ -43,10 +45,12 @@ pub mod workspace;
 pub use actuation::{
     Actuator, DriveResponse, DriveState, FingerForce, ForceCheck, JointServo, ServoMode,
 };
+pub use contact_point::{SurfacePoint, SurfaceSpot, TipCap};
 pub use error::{HandError, Result};
 pub use fk::TaxelPose;
 pub use ik_dls::{DlsOptions, DlsSolution, PointTarget, IK_NORMAL_TOLERANCE, IK_TOLERANCE};
 pub use ik_pamh::{DigitPoint, IkAnswer, IkBranch, IkRequest, IkSolution};
+pub use ik_surface::{SurfaceAnswer, SurfaceRequest, SurfaceSolution};
 pub use model::{Finger, HandModel, Joint, JointKind, Link, Mimic, Pad, Shape, Taxel};
 pub use pamh::{Pamh, PamhParams};
 pub use voxel::{Lattice, VoxelSet};
