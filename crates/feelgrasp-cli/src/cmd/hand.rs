@@ -66,11 +66,22 @@ enum HandCommand {
         #[arg(long)]
         finger: usize,
         /// Target x,y,z in the palm frame (m).
-        #[arg(long, allow_hyphen_values = true)]
-        target: String,
-        /// Wanted outward normal of the point nx,ny,nz (palm frame).
+        #[arg(long, allow_hyphen_values = true, required_unless_present = "contact")]
+        target: Option<String>,
+        /// Wanted outward normal of the point nx,ny,nz (palm frame); with
+        /// --contact, the inward contact normal (the same direction).
         #[arg(long, allow_hyphen_values = true)]
         normal: Option<String>,
+        /// Touch the object at this point x,y,z (palm frame, m) with the
+        /// finger's surface (the fingertip cap, or a pad with --pad); needs --normal.
+        #[arg(long, allow_hyphen_values = true, conflicts_with_all = ["target", "taxel"], requires = "normal")]
+        contact: Option<String>,
+        /// Touch with this point u,v of a pad's face (each in [-1, 1]), with --contact.
+        #[arg(long, allow_hyphen_values = true, requires = "contact")]
+        pad: Option<String>,
+        /// The pad for --pad (names as in `hand info`); default the pad of the finger's last digit.
+        #[arg(long, requires = "pad")]
+        pad_name: Option<String>,
         /// Position tolerance: a solution this close to the target reaches it
         /// (m, or with a unit: 0.001mm). The default accepts a target written
         /// with 6 decimals.
@@ -130,6 +141,9 @@ pub fn run(args: HandArgs) -> anyhow::Result<()> {
             finger,
             target,
             normal,
+            contact,
+            pad,
+            pad_name,
             tolerance,
             normal_tolerance,
             taxel,
@@ -137,8 +151,11 @@ pub fn run(args: HandArgs) -> anyhow::Result<()> {
             &hand,
             &super::hand_ik::IkArgs {
                 finger,
-                target: &target,
+                target: target.as_deref().unwrap_or_default(),
                 normal: normal.as_deref(),
+                contact: contact.as_deref(),
+                pad: pad.as_deref(),
+                pad_name: pad_name.as_deref(),
                 tolerance: &tolerance,
                 normal_tolerance,
                 taxel: taxel.as_deref(),

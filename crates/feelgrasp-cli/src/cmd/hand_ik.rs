@@ -1,12 +1,16 @@
 //! `feelgrasp hand ik`: joint angles that put a fingertip or a taxel at a
 //! target. Every answer carries joints: the solutions when the target is
 //! reached within the tolerance, otherwise the closest joints found with
-//! their distance to the target.
+//! their distance to the target. With `--contact` the finger's surface
+//! touches the object instead ([`surface_ik`]).
 
 use std::fmt::Write as _;
 
 use feelgrasp::hand::ik_pamh::DigitPoint;
-use feelgrasp::hand::{DlsOptions, IkAnswer, IkRequest, IkSolution, PointTarget};
+use feelgrasp::hand::{
+    DlsOptions, IkAnswer, IkRequest, IkSolution, PointTarget, SurfaceAnswer, SurfaceRequest,
+    SurfaceSolution, SurfaceSpot,
+};
 use serde_json::{json, Value};
 
 use crate::exit::bad_input;
@@ -18,6 +22,12 @@ pub(super) struct IkArgs<'a> {
     pub(super) finger: usize,
     pub(super) target: &'a str,
     pub(super) normal: Option<&'a str>,
+    /// A contact to touch with the finger's surface (with `normal`).
+    pub(super) contact: Option<&'a str>,
+    /// A pad point u,v (with `contact`).
+    pub(super) pad: Option<&'a str>,
+    /// The pad of `pad`.
+    pub(super) pad_name: Option<&'a str>,
     /// Position tolerance, a length such as `1e-6` or `0.001mm`.
     pub(super) tolerance: &'a str,
     /// Normal tolerance (rad).
@@ -26,6 +36,9 @@ pub(super) struct IkArgs<'a> {
 }
 
 pub(super) fn ik(c: &HandChoice, a: &IkArgs) -> anyhow::Result<()> {
+    if a.contact.is_some() {
+        return surface_ik(c, a);
+    }
     let h = load(c)?;
     let m = &h.model;
     let finger = a.finger;
@@ -220,7 +233,135 @@ fn table(v: &Value) -> String {
         if let (Some(p), Some(e)) = (s.get("psi_branch"), s.get("elbow")) {
             let _ = write!(line, "  psi branch {p}, elbow {e}");
         }
+        if let Some(sp) = s.get("surface_point") {
+            let _ = write!(
+                line,
+                "\n    touching point {} {} (link frame), outward normal {}",
+                sp["link"].as_str().unwrap_or(""),
+                joints_list(&sp["local"]),
+                joints_list(&sp["normal"])
+            );
+        }
         let _ = writeln!(t, "{line}");
     }
     t
+}
+
+/// `hand ik --contact P --normal N [--pad u,v [--pad-name NAME]]`: joints
+/// that touch the contact P (inward normal N) with the finger's surface,
+/// the fingertip cap or a pad point.
+fn surface_ik(c: &HandChoice, a: &IkArgs) -> anyhow::Result<()> {
+    let h = load(c)?;
+    let m = &h.model;
+    let finger = a.finger;
+    if finger >= m.fingers.len() {
+        return Err(bad_input(format!(
+            "--finger {finger}: the hand has {} fingers",
+            m.fingers.len()
+        )));
+    }
+    let contact = parse_vec3(a.contact.unwrap_or_default(), "--contact")?;
+    let normal = parse_vec3(a.normal.unwrap_or_default(), "--normal")?;
+    if !(normal.iter().all(|v| v.is_finite()) && normal.norm() > 1e-12) {
+        return Err(bad_input("--normal must be a non-zero vector"));
+    }
+    let tol = parse_length(a.tolerance)
+        .map_err(|e| bad_input(format!("--tolerance (position, m): {e}")))?;
+    let ntol = a.normal_tolerance;
+    if !(ntol.is_finite() && ntol >= 0.0) {
+        return Err(bad_input(
+            "--normal-tolerance must be a non-negative angle (rad)",
+        ));
+    }
+    let (spot, point_name) = match a.pad {
+        None => (SurfaceSpot::Tip, "tip".to_string()),
+        Some(uv) => {
+            let uv = super::hand::parse_list(uv, "--pad")?;
+            if uv.len() != 2 || uv.iter().any(|x| !(x.is_finite() && x.abs() <= 1.0)) {
+                return Err(bad_input("--pad needs u,v, each in [-1, 1]"));
+            }
+            let pad = match a.pad_name {
+                Some(name) => m
+                    .pads
+                    .iter()
+                    .position(|p| p.name == name)
+                    .ok_or_else(|| bad_input(format!("--pad-name: no pad {name}")))?,
+                None => {
+                    let last = m.fingers[finger].digits.last().copied();
+                    m.pads
+                        .iter()
+                        .position(|p| p.finger == finger && Some(p.link) == last)
+                        .or_else(|| m.pads.iter().position(|p| p.finger == finger))
+                        .ok_or_else(|| bad_input(format!("finger {finger} has no pads")))?
+                }
+            };
+            if m.pads[pad].finger != finger {
+                return Err(bad_input(format!(
+                    "--pad-name {}: the pad is on finger {}, not {finger}",
+                    m.pads[pad].name, m.pads[pad].finger
+                )));
+            }
+            (
+                SurfaceSpot::Pad {
+                    pad,
+                    u: uv[0],
+                    v: uv[1],
+                },
+                m.pads[pad].name.clone(),
+            )
+        }
+    };
+    let req = SurfaceRequest {
+        finger,
+        spot,
+        contact,
+        normal,
+        tolerance: tol,
+        normal_tolerance: ntol,
+    };
+    let mut rest = vec![0.0f64; m.dof()];
+    m.clamp(&mut rest);
+    let (method, answer) = match &h.pamh {
+        Some(p) => ("analytic", p.ik_surface(&req, &rest).map_err(lib)?),
+        None => (
+            "dls",
+            m.ik_surface_dls(&req, 16, &DlsOptions::default())
+                .map_err(lib)?,
+        ),
+    };
+    let sol = |s: &SurfaceSolution| {
+        let mut v = json!({"joints": s.joints, "position_error": s.position_error,
+                           "normal_error": s.normal_error,
+                           "surface_point": {"link": m.links[s.point.link].name,
+                                             "local": v3(&s.point.local),
+                                             "normal": v3(&s.point.normal)}});
+        if let Some(b) = &s.branch {
+            v["psi_branch"] = json!(b.psi_branch);
+            v["elbow"] = json!(b.elbow);
+        }
+        v
+    };
+    let mut value = match &answer {
+        SurfaceAnswer::Reached(s) => json!({"reached": true,
+            "solutions": s.iter().map(sol).collect::<Vec<_>>()}),
+        SurfaceAnswer::NormalNotMet {
+            best_angle,
+            solutions,
+        } => json!({"reached": false, "reason": "normal", "best_normal_error": best_angle,
+            "solutions": solutions.iter().map(sol).collect::<Vec<_>>()}),
+        SurfaceAnswer::Unreachable {
+            distance,
+            closest,
+            joints,
+        } => json!({"reached": false, "reason": "unreachable", "distance": distance,
+            "closest": v3(closest), "joints": joints}),
+    };
+    value["method"] = json!(method);
+    value["finger"] = json!(finger);
+    value["point"] = json!(point_name);
+    value["contact"] = v3(&contact);
+    value["normal"] = v3(&normal.normalize());
+    value["tolerance"] = json!(tol);
+    value["normal_tolerance"] = json!(ntol);
+    print(c.json, &value, table(&value))
 }
