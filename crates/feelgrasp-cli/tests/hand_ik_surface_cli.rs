@@ -30,6 +30,11 @@ fn vec3(v: &Value) -> [f64; 3] {
     [0, 1, 2].map(|k| a[k].as_f64().unwrap())
 }
 
+fn vec3_2(v: &Value) -> [f64; 2] {
+    let a = v.as_array().unwrap();
+    [0, 1].map(|k| a[k].as_f64().unwrap())
+}
+
 fn csv(v: &[f64]) -> String {
     v.iter()
         .map(|x| format!("{x:.12}"))
@@ -138,6 +143,25 @@ fn contact_with_the_fingertip_cap_and_a_pad() {
             );
         }
     }
+    // Anywhere on the face: the same contact is found at (1, 0).
+    let v = json(&[
+        "hand",
+        "ik",
+        "--finger",
+        "1",
+        "--contact",
+        &csv(&p),
+        "--normal",
+        &csv(&y),
+        "--pad",
+        "any",
+        "--json",
+    ]);
+    assert_eq!(v["reached"], Value::Bool(true), "{v}");
+    assert!(v["solutions"].as_array().unwrap().iter().any(|s| {
+        let uv = vec3_2(&s["uv"]);
+        (uv[0] - 1.0).abs() < 1e-6 && uv[1].abs() < 1e-6
+    }));
     // Human-readable output names the touching point.
     let (code, out, _) = run(&[
         "hand",

@@ -472,3 +472,82 @@ fn bad_surface_requests_are_refused() {
         );
     }
 }
+
+#[test]
+fn pad_face_finds_the_touching_point_and_joints() {
+    // The contact of a random pad point; the face search finds (u, v) with
+    // the joints, and every answer is checked at its own (u, v).
+    let h = Pamh::builtin();
+    let m = &h.model;
+    let mut rng = Rng(41);
+    let mut found = 0;
+    for pad in 0..m.pads.len() {
+        let i = m.pads[pad].finger;
+        for _ in 0..100 {
+            let q = rng.joints(m);
+            let (u, v) = (rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+            let (link, x, d) = pad_point(m, pad, u, v);
+            let pose = m.link_poses(&q).unwrap()[link];
+            let (c, n) = (palm(&pose, &x), pose.rotation * d);
+            let req = SurfaceRequest::new(i, SurfaceSpot::Tip, c, n);
+            let sols = reached(h.ik_pad_face(&req, pad, &[0.0; 7]).unwrap());
+            let dofs = m.chain_dofs(link);
+            assert!(
+                sols.iter().any(|s| {
+                    let [su, sv] = s.uv.unwrap();
+                    same(&s.joints, &q, &dofs) && (su - u).abs() < 1e-6 && (sv - v).abs() < 1e-6
+                }),
+                "pad {} ({u}, {v}) not recovered",
+                m.pads[pad].name
+            );
+            for s in &sols {
+                let [su, sv] = s.uv.unwrap();
+                assert!(su.abs() <= 1.0 && sv.abs() <= 1.0);
+                let (link2, x2, _) = pad_point(m, pad, su, sv);
+                assert_eq!(link2, link);
+                check_touch(m, s, link, &x2, &c, &n);
+                found += 1;
+            }
+        }
+    }
+    assert!(found >= 900);
+}
+
+#[test]
+fn pad_face_refuses_a_normal_too_far_off_the_plane() {
+    // Finger 1's digit-3 pad spans +-1.07 rad around the digit: a normal
+    // 1.3 rad off the finger's plane has no point on it.
+    let h = Pamh::builtin();
+    let m = &h.model;
+    let pad = m.pads.iter().position(|p| p.name == "f1_d3_pad").unwrap();
+    let q = vec![0.0, 0.0, 0.0, 0.3, 0.6, 0.0, 0.0];
+    let pose = m.link_poses(&q).unwrap()[m.pads[pad].link];
+    let d = Vector3::new(0.0, 1.3f64.cos(), 1.3f64.sin());
+    let (_, b, r) = capsule(m, m.pads[pad].link);
+    let x = b * 0.5 + d * r;
+    let (c, n) = (palm(&pose, &x), pose.rotation * d);
+    let a = h
+        .ik_pad_face(
+            &SurfaceRequest::new(1, SurfaceSpot::Tip, c, n),
+            pad,
+            &[0.0; 7],
+        )
+        .unwrap();
+    assert_eq!(a, SurfaceAnswer::NoPadPoint);
+    // The same point at 1.0 rad lies on the face.
+    let d = Vector3::new(0.0, 1.0f64.cos(), 1.0f64.sin());
+    let x = b * 0.5 + d * r;
+    let (c, n) = (palm(&pose, &x), pose.rotation * d);
+    let sols = reached(
+        h.ik_pad_face(
+            &SurfaceRequest::new(1, SurfaceSpot::Tip, c, n),
+            pad,
+            &[0.0; 7],
+        )
+        .unwrap(),
+    );
+    let [u, v] = sols[0].uv.unwrap();
+    assert!(u.abs() < 1e-9, "{u}");
+    // across = normal x along = -z: +z is v < 0, v = -1.0 r / 7.5 mm.
+    assert!((v + 0.007 / 0.0075).abs() < 1e-9, "{v}");
+}

@@ -196,6 +196,12 @@ fn table(v: &Value) -> String {
                     v["best_normal_error"], v["normal_tolerance"]
                 );
             }
+            "no pad point" => {
+                let _ = writeln!(
+                    t,
+                    "{head} not reached: no point of the pad's face touches the contact within the limits"
+                );
+            }
             reason => {
                 let _ = writeln!(
                     t,
@@ -232,6 +238,9 @@ fn table(v: &Value) -> String {
         }
         if let (Some(p), Some(e)) = (s.get("psi_branch"), s.get("elbow")) {
             let _ = write!(line, "  psi branch {p}, elbow {e}");
+        }
+        if let Some(uv) = s.get("uv") {
+            let _ = write!(line, "  pad point {}", joints_list(uv));
         }
         if let Some(sp) = s.get("surface_point") {
             let _ = write!(
@@ -276,10 +285,16 @@ fn surface_ik(c: &HandChoice, a: &IkArgs) -> anyhow::Result<()> {
     let (spot, point_name) = match a.pad {
         None => (SurfaceSpot::Tip, "tip".to_string()),
         Some(uv) => {
-            let uv = super::hand::parse_list(uv, "--pad")?;
-            if uv.len() != 2 || uv.iter().any(|x| !(x.is_finite() && x.abs() <= 1.0)) {
-                return Err(bad_input("--pad needs u,v, each in [-1, 1]"));
-            }
+            // `any`: anywhere on the face (u, v found with the joints).
+            let uv = if uv == "any" {
+                vec![f64::NAN, f64::NAN]
+            } else {
+                let uv = super::hand::parse_list(uv, "--pad")?;
+                if uv.len() != 2 || uv.iter().any(|x| !(x.is_finite() && x.abs() <= 1.0)) {
+                    return Err(bad_input("--pad needs u,v, each in [-1, 1], or any"));
+                }
+                uv
+            };
             let pad = match a.pad_name {
                 Some(name) => m
                     .pads
@@ -321,9 +336,18 @@ fn surface_ik(c: &HandChoice, a: &IkArgs) -> anyhow::Result<()> {
     };
     let mut rest = vec![0.0f64; m.dof()];
     m.clamp(&mut rest);
-    let (method, answer) = match &h.pamh {
-        Some(p) => ("analytic", p.ik_surface(&req, &rest).map_err(lib)?),
-        None => (
+    let anywhere = matches!(spot, SurfaceSpot::Pad { u, .. } if u.is_nan());
+    let (method, answer) = match (&h.pamh, spot) {
+        (Some(p), SurfaceSpot::Pad { pad, .. }) if anywhere => {
+            ("analytic", p.ik_pad_face(&req, pad, &rest).map_err(lib)?)
+        }
+        (None, _) if anywhere => {
+            return Err(bad_input(
+                "--pad any needs the PAMH's closed form; give a pad point u,v",
+            ))
+        }
+        (Some(p), _) => ("analytic", p.ik_surface(&req, &rest).map_err(lib)?),
+        (None, _) => (
             "dls",
             m.ik_surface_dls(&req, 16, &DlsOptions::default())
                 .map_err(lib)?,
@@ -335,6 +359,9 @@ fn surface_ik(c: &HandChoice, a: &IkArgs) -> anyhow::Result<()> {
                            "surface_point": {"link": m.links[s.point.link].name,
                                              "local": v3(&s.point.local),
                                              "normal": v3(&s.point.normal)}});
+        if let Some(uv) = s.uv {
+            v["uv"] = json!(uv);
+        }
         if let Some(b) = &s.branch {
             v["psi_branch"] = json!(b.psi_branch);
             v["elbow"] = json!(b.elbow);
@@ -349,6 +376,7 @@ fn surface_ik(c: &HandChoice, a: &IkArgs) -> anyhow::Result<()> {
             solutions,
         } => json!({"reached": false, "reason": "normal", "best_normal_error": best_angle,
             "solutions": solutions.iter().map(sol).collect::<Vec<_>>()}),
+        SurfaceAnswer::NoPadPoint => json!({"reached": false, "reason": "no pad point"}),
         SurfaceAnswer::Unreachable {
             distance,
             closest,

@@ -75,6 +75,8 @@ pub struct SurfaceSolution {
     pub branch: Option<IkBranch>,
     /// The touching surface point, in its link's frame.
     pub point: SurfacePoint,
+    /// The point's pad face coordinates `(u, v)` (pads only).
+    pub uv: Option<[f64; 2]>,
     /// Distance from the surface point to the contact (m).
     pub position_error: f64,
     /// Angle between the point's outward normal and the inward contact
@@ -97,6 +99,9 @@ pub enum SurfaceAnswer {
         /// The reaching configurations.
         solutions: Vec<SurfaceSolution>,
     },
+    /// No point of the pad's face touches the contact within the joint
+    /// limits and tolerances ([`Pamh::ik_pad_face`]).
+    NoPadPoint,
     /// The surface point cannot reach the contact.
     Unreachable {
         /// Distance from the contact to what the point can reach (m; an
@@ -110,13 +115,13 @@ pub enum SurfaceAnswer {
 }
 
 /// What the solver targets: the cap (free direction) or a fixed point.
-enum Toucher {
+pub(crate) enum Toucher {
     Cap(TipCap),
     Fixed(SurfacePoint),
 }
 
 /// Checks the request and returns the unit inward normal and the toucher.
-fn prepare(m: &HandModel, req: &SurfaceRequest) -> Result<(Vector3<f64>, Toucher)> {
+pub(crate) fn prepare(m: &HandModel, req: &SurfaceRequest) -> Result<(Vector3<f64>, Toucher)> {
     if req.finger >= m.fingers.len() {
         return Err(HandError::NotFound {
             kind: "finger",
@@ -176,7 +181,7 @@ fn cap_touch(
 }
 
 /// Sorts solutions into an answer by the normal tolerance.
-fn by_normal(sols: Vec<SurfaceSolution>, tol: f64) -> SurfaceAnswer {
+pub(crate) fn by_normal(sols: Vec<SurfaceSolution>, tol: f64) -> SurfaceAnswer {
     let best = sols
         .iter()
         .map(|s| s.normal_error)
@@ -262,6 +267,7 @@ impl Pamh {
                     out.push(SurfaceSolution {
                         branch: Some(s.branch),
                         point,
+                        uv: None,
                         position_error: s.position_error,
                         normal_error: behind,
                         joints: s.joints,
@@ -277,9 +283,14 @@ impl Pamh {
                     normal: Some((n, req.normal_tolerance)),
                     tolerance: req.tolerance,
                 };
+                let uv = match req.spot {
+                    SurfaceSpot::Pad { u, v, .. } => Some([u, v]),
+                    SurfaceSpot::Tip => None,
+                };
                 let wrap = |s: IkSolution| SurfaceSolution {
                     branch: Some(s.branch),
                     point: sp,
+                    uv,
                     position_error: s.position_error,
                     normal_error: s.normal_error,
                     joints: s.joints,
@@ -369,6 +380,10 @@ impl HandModel {
                 joints: s.joints,
                 branch: None,
                 point,
+                uv: match req.spot {
+                    SurfaceSpot::Pad { u, v, .. } => Some([u, v]),
+                    SurfaceSpot::Tip => None,
+                },
                 position_error: s.residual,
                 normal_error,
             }],

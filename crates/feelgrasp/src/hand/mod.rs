@@ -28,6 +28,7 @@ pub mod error;
 pub mod fk;
 pub mod force_feasibility;
 pub mod ik_dls;
+pub mod ik_pad;
 pub mod ik_pamh;
 pub mod ik_surface;
 pub mod inertia;
