@@ -256,6 +256,29 @@ fn bad_contact_requests_exit_2() {
         vec![
             "hand", "ik", "--finger", "1", "--pad", "0,0", "--target", "0,0,0.1",
         ],
+        vec!["hand", "ik", "--finger", "1"],
+        vec![
+            "hand",
+            "ik",
+            "--finger",
+            "7",
+            "--contact",
+            "0,0,0.1",
+            "--normal",
+            "0,0,1",
+        ],
+        vec![
+            "hand",
+            "ik",
+            "--finger",
+            "1",
+            "--contact",
+            "0,0,0.1",
+            "--normal",
+            "0,0,1",
+            "--pad",
+            "nope",
+        ],
     ] {
         let (code, _, err) = run(&args);
         assert_eq!(code, 2, "{args:?}: {err}");
