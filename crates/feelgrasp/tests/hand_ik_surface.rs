@@ -551,3 +551,60 @@ fn pad_face_refuses_a_normal_too_far_off_the_plane() {
     // across = normal x along = -z: +z is v < 0, v = -1.0 r / 7.5 mm.
     assert!((v + 0.007 / 0.0075).abs() < 1e-9, "{v}");
 }
+
+#[test]
+fn barrett_like_pads_touch_by_damped_least_squares() {
+    // Cylinder digits: the pad laid on the cylinder's side. Checked from
+    // the cylinder: the point on the contact, at the radius from the axis
+    // with the radial normal along the contact normal, both end discs
+    // outside a plane tangent at the contact.
+    let m = feelgrasp::hand::builtin::barrett_like();
+    let mut rng = Rng(5);
+    let opt = DlsOptions::default();
+    let mut reached_count = 0;
+    for pad in 0..m.pads.len() {
+        let p = &m.pads[pad];
+        let Shape::Cylinder {
+            pose: cyl,
+            half_length,
+            radius,
+        } = m.links[p.link].shapes[0]
+        else {
+            panic!("not a cylinder")
+        };
+        let axis = cyl.rotation * Vector3::z();
+        let a = cyl.translation.vector - axis * half_length;
+        let (n, al) = (p.normal.into_inner(), p.along.into_inner());
+        for _ in 0..8 {
+            let q = rng.joints(&m);
+            let (u, v) = (rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+            let phi = v * p.half_size[1] / radius;
+            let radial = n * phi.cos() + n.cross(&al) * phi.sin();
+            let s = ((p.center - a).dot(&axis) + u * p.half_size[0]).clamp(0.0, 2.0 * half_length);
+            let x = a + axis * s + radial * radius;
+            let pose = m.link_poses(&q).unwrap()[p.link];
+            let (c, nc) = (palm(&pose, &x), pose.rotation * radial);
+            let req = SurfaceRequest::new(p.finger, SurfaceSpot::Pad { pad, u, v }, c, nc);
+            let SurfaceAnswer::Reached(sols) = m.ik_surface_dls(&req, 16, &opt).unwrap() else {
+                continue;
+            };
+            reached_count += 1;
+            for s in &sols {
+                let pl = m.link_poses(&s.joints).unwrap()[p.link];
+                let xp = palm(&pl, &x);
+                assert!((xp - c).norm() <= 1e-6, "pad point off the contact");
+                let (ax, a0) = (pl.rotation * axis, palm(&pl, &a));
+                let foot = a0 + ax * (xp - a0).dot(&ax);
+                assert!(((xp - foot).norm() - radius).abs() < 1e-12);
+                let nr = (xp - foot).normalize();
+                assert!(nr.cross(&nc).norm().atan2(nr.dot(&nc)) <= 1e-4);
+                for e in [a0, a0 + ax * (2.0 * half_length)] {
+                    let lateral = (1.0 - ax.dot(&nc).powi(2)).max(0.0).sqrt();
+                    let clear = (c - e).dot(&nc) - radius * lateral;
+                    assert!(clear >= -1e-6, "cylinder inside the plane by {clear}");
+                }
+            }
+        }
+    }
+    assert!(reached_count == 48, "only {reached_count} of 48 reached");
+}

@@ -11,7 +11,7 @@
 //!   `d . axis >= 0` with `axis` the core's outward direction at `e`): the
 //!   point `e + r d`, normal `d`;
 //! - a pad `(u, v)` in `[-1, 1]^2`: the pad's rectangle laid on its link's
-//!   capsule, `u` along the core (`u half_length` from the pad centre) and
+//!   capsule (or cylinder), `u` along the core (`u half_length` from the pad centre) and
 //!   `v` around it by the arc `v half_width` (angle `v half_width / r` from
 //!   the pad normal toward `normal x along`); a pad on the fingertip link is
 //!   laid on the cap the same way, along and across.
@@ -162,7 +162,8 @@ impl HandModel {
     }
 
     /// The surface point `(u, v)` of pad `pad` (see the module text): on
-    /// the pad link's capsule, or on the fingertip cap for a pad on a
+    /// the side of the pad link's capsule or cylinder (a pad longer than
+    /// the side ends at its rims), or on the fingertip cap for a pad on a
     /// fingertip link without shapes. `u`, `v` must lie in `[-1, 1]`.
     pub fn pad_surface_point(&self, pad: usize, u: f64, v: f64) -> Result<SurfacePoint> {
         let p = self.pads.get(pad).ok_or_else(|| HandError::NotFound {
@@ -192,9 +193,15 @@ impl HandModel {
             });
         }
         for s in &self.links[p.link].shapes {
-            let Shape::Capsule { a, b, radius } = s else {
-                continue;
+            // The side of a capsule or a cylinder: the same round surface.
+            let (a, b, radius) = match s {
+                Shape::Capsule { .. } | Shape::Cylinder { .. } => match s.core() {
+                    Some((a, b, r)) => (a, b, r),
+                    None => continue,
+                },
+                _ => continue,
             };
+            let (a, b, radius) = (&a, &b, &radius);
             let Some(ax) = Unit::try_new(b - a, 1e-12) else {
                 continue;
             };
@@ -218,7 +225,7 @@ impl HandModel {
             });
         }
         Err(HandError::Invalid(format!(
-            "pad {}: its link {} has no capsule whose side carries it",
+            "pad {}: its link {} has no capsule or cylinder whose side carries it",
             p.name, self.links[p.link].name
         )))
     }
