@@ -94,7 +94,7 @@ impl TipCap {
     }
 }
 
-/// The rotation that turns `normal` by `alpha` toward `along` and then by
+/// The direction `normal` turned by `alpha` toward `along` and then by
 /// `beta` toward `across` (the two tangents of a surface point).
 fn tilt(
     normal: &Vector3<f64>,
