@@ -38,20 +38,8 @@ use super::ik_dls::angle_between;
 use super::ik_pamh::IkBranch;
 use super::ik_surface::{SurfaceAnswer, SurfaceRequest, SurfaceSolution};
 use super::model::Shape;
+use super::ik_pamh::{within, wrap};
 use super::pamh::{finger_joint_range, Pamh};
-
-fn wrap(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    let mut x = a.rem_euclid(t);
-    if x > std::f64::consts::PI {
-        x -= t;
-    }
-    x
-}
-
-fn within(v: f64, r: [f64; 2]) -> bool {
-    v >= r[0] - 1e-9 && v <= r[1] + 1e-9
-}
 
 fn rot2(a: f64, v: Vector2<f64>) -> Vector2<f64> {
     let (s, c) = a.sin_cos();

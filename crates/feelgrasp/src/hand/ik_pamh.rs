@@ -147,7 +147,8 @@ pub enum IkAnswer {
 
 const EPS: f64 = 1e-9;
 
-fn wrap(a: f64) -> f64 {
+/// `a` wrapped into `(-pi, pi]`.
+pub(super) fn wrap(a: f64) -> f64 {
     let t = std::f64::consts::TAU;
     let mut x = a.rem_euclid(t);
     if x > std::f64::consts::PI {
@@ -156,7 +157,8 @@ fn wrap(a: f64) -> f64 {
     x
 }
 
-fn within(v: f64, r: [f64; 2]) -> bool {
+/// `v` within the range `r`, up to `EPS`.
+pub(super) fn within(v: f64, r: [f64; 2]) -> bool {
     v >= r[0] - EPS && v <= r[1] + EPS
 }
 
