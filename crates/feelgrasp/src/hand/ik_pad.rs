@@ -36,9 +36,9 @@ use super::contact_point::SurfaceSpot;
 use super::error::{HandError, Result};
 use super::ik_dls::angle_between;
 use super::ik_pamh::IkBranch;
+use super::ik_pamh::{within, wrap};
 use super::ik_surface::{SurfaceAnswer, SurfaceRequest, SurfaceSolution};
 use super::model::Shape;
-use super::ik_pamh::{within, wrap};
 use super::pamh::{finger_joint_range, Pamh};
 
 fn rot2(a: f64, v: Vector2<f64>) -> Vector2<f64> {
