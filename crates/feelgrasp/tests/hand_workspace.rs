@@ -149,10 +149,13 @@ fn interference_is_checked_only_in_the_collision_space() {
     let gap = Vector3::new(0.0, 0.0, 0.03);
     let far1 = Vector3::new(0.0, 0.035, 0.110);
     let far2 = Vector3::new(0.0, -0.035, 0.110);
+    // Every pair of fingers is checked; the pair (1, 2) is the last of three.
     let r = check_grasp_interference(&h.model, &ws, &bent, &[(1, gap), (2, gap)]).unwrap();
-    assert!(r[0].in_collision_space && r[0].distance == Some(0.0));
+    assert_eq!(r[2].fingers, (1, 2));
+    assert!(r[2].in_collision_space && r[2].collides());
     let r = check_grasp_interference(&h.model, &ws, &q, &[(1, far1), (2, far2)]).unwrap();
-    assert!(!r[0].in_collision_space && r[0].distance.is_none());
+    assert!(!r[2].in_collision_space);
+    assert!((r[2].distance - (0.070 - 2.0 * R)).abs() < 1e-9);
     // The thumb at psi = 90 deg stands 10 mm from finger 1's fixed digit:
     // the proposed track radius makes them interfere there.
     let mut t = vec![0.0; 7];

@@ -4,7 +4,8 @@
 //! Pennsylvania Articulated Mechanical Hand, and [`urdf_in`] loads any hand
 //! from URDF ([`urdf_out`] writes one). [`Workspace`] holds the workspace and
 //! collision space of eqs. (5)-(9); [`actuation`] the drives and force
-//! feasibility; [`collision`] the interference checks.
+//! feasibility; [`collision`] the interference checks; [`clearance`] the
+//! posed hand against the object, the table and itself.
 //!
 //! ```
 //! use feelgrasp::hand::Pamh;
@@ -21,6 +22,7 @@
 
 pub mod actuation;
 pub mod builtin;
+pub mod clearance;
 pub mod collision;
 pub mod dh;
 pub mod error;
@@ -40,6 +42,7 @@ pub mod urdf_out;
 pub mod voxel;
 pub mod workspace;
 
+pub use clearance::{ClearanceReport, HandClearance, PairClass, Proximity, Scene};
 pub use actuation::{
     Actuator, DriveResponse, DriveState, FingerForce, ForceCheck, JointServo, ServoMode,
 };

@@ -114,6 +114,18 @@ impl MeshQuery {
         Ok(MeshQuery { trimesh, normals })
     }
 
+    /// The parry triangle mesh itself (for shape-against-mesh queries; built
+    /// with pseudo-normals by [`MeshQuery::new`], so its inside test is sound).
+    pub fn trimesh(&self) -> &TriMesh {
+        &self.trimesh
+    }
+
+    /// Whether the mesh was built with pseudo-normals (by [`MeshQuery::new`]),
+    /// so that signed distances and the inside test are meaningful.
+    pub fn is_oriented(&self) -> bool {
+        self.trimesh.pseudo_normals().is_some()
+    }
+
     /// The closest surface point to `p`, with signed distance.
     pub fn closest_point(&self, p: &Vector3<f64>) -> ClosestPoint {
         let (proj, (face, _)) = self
