@@ -23,7 +23,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::math::{Pose, Rot3, Vector};
 use parry3d_f64::query::ClosestPoints;
-use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, SharedShape};
+use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cylinder, Segment, SharedShape};
 
 use super::error::{HandError, Result};
 use super::model::{HandModel, Shape};
@@ -168,9 +168,26 @@ pub fn prepare_shape(link: &str, s: &Shape) -> Result<LinkShape> {
             {
                 return Err(bad("box with a non-finite pose or a non-positive side"));
             }
+            // As a convex polyhedron: parry's box-triangle closest points
+            // (0.31.1) miss the nearest face of a subdivided mesh.
+            let h = half_extents;
+            let corners: Vec<Vector> = (0..8)
+                .map(|k| {
+                    let sx = if k & 1 == 0 { -h.x } else { h.x };
+                    let sy = if k & 2 == 0 { -h.y } else { h.y };
+                    let sz = if k & 4 == 0 { -h.z } else { h.z };
+                    Vector::new(sx, sy, sz)
+                })
+                .collect();
+            let hull = catch_unwind(AssertUnwindSafe(|| {
+                ConvexPolyhedron::from_convex_hull(&corners)
+            }))
+            .ok()
+            .flatten()
+            .ok_or_else(|| bad("box that parry cannot build"))?;
             LinkShape {
                 local: *pose,
-                shape: SharedShape::new(Cuboid::new(pv(half_extents))),
+                shape: SharedShape::new(hull),
                 core: None,
             }
         }
@@ -364,6 +381,12 @@ pub(crate) fn shape_separation(
             point_b: cb - u * rb,
         });
     }
+    if let Some((a0, a1, ra)) = a.core {
+        return core_separation(wa, (a0, a1, ra), a, wb, b);
+    }
+    if let Some((b0, b1, rb)) = b.core {
+        return Ok(core_separation(wb, (b0, b1, rb), b, wa, a)?.swapped());
+    }
     parry_separation(
         "link-link distance",
         &to_pose(&(wa * a.local)),
@@ -371,6 +394,51 @@ pub(crate) fn shape_separation(
         &to_pose(&(wb * b.local)),
         b.shape.0.as_ref(),
     )
+}
+
+/// A capsule or ball (core `core` of shape `a` at `wa`) against a shape
+/// without a core: the core's distance to it less the radius, exact while
+/// the core stays outside; a core that reaches it gives parry's contact depth
+/// and at least the radius (EPA alone can miss a core lying on a face).
+fn core_separation(
+    wa: &Isometry3<f64>,
+    core: (Vector3<f64>, Vector3<f64>, f64),
+    a: &LinkShape,
+    wb: &Isometry3<f64>,
+    b: &LinkShape,
+) -> Result<Separation> {
+    let (c0, c1, r) = core;
+    let p0 = (wa * Point3::from(c0)).coords;
+    let p1 = (wa * Point3::from(c1)).coords;
+    let pb = to_pose(&(wb * b.local));
+    let seg = Segment::new(pv(&p0), pv(&p1));
+    let cp = guarded("link-link distance", || {
+        parry3d_f64::query::closest_points(&Pose::IDENTITY, &seg, &pb, b.shape.0.as_ref(), f64::MAX)
+            .ok()
+    })?;
+    if let ClosestPoints::WithinMargin(p, q) = cp {
+        let (p, q) = (nv(p), nv(q));
+        let d = (q - p).norm();
+        if d > 0.0 && d.is_finite() {
+            let u = (q - p) / d;
+            return Ok(Separation {
+                signed_distance: d - r,
+                point_a: p + u * r,
+                point_b: q,
+            });
+        }
+    }
+    let c = parry_separation(
+        "link-link penetration",
+        &to_pose(&(wa * a.local)),
+        a.shape.0.as_ref(),
+        &pb,
+        b.shape.0.as_ref(),
+    )?;
+    Ok(Separation {
+        signed_distance: c.signed_distance.min(-r),
+        ..c
+    })
 }
 
 /// The smallest separation over every shape of one link against every shape
