@@ -34,6 +34,24 @@ fn bench(c: &mut Criterion) {
     c.bench_function("hand/fk_7_joints_63_taxels", |b| {
         b.iter(|| pamh.model.fk_into(black_box(&q), &mut links, &mut taxels))
     });
+    // Full clearance of the PAMH over a 20 000-triangle sphere resting on the
+    // table: every link against the mesh and the table, 36 link pairs.
+    let sphere = feelgrasp::object::primitives::icosphere(0.04, 0).unwrap();
+    let mut sphere = sphere;
+    while sphere.faces.len() < 20_000 {
+        sphere = sphere.subdivided();
+    }
+    let obj = feelgrasp::object::queries::MeshQuery::new(&sphere).unwrap();
+    let checker = feelgrasp::hand::HandClearance::new(&pamh.model).unwrap();
+    let scene = feelgrasp::hand::Scene {
+        palm_pose: Isometry3::translation(-0.02, 0.0, -0.10),
+        object: Some(&obj),
+        resting_pose: Some(Isometry3::translation(0.0, 0.0, 0.04)),
+    };
+    c.bench_function(
+        &format!("hand/clearance_pamh_{}_triangles", sphere.faces.len()),
+        |b| b.iter(|| checker.check(black_box(&q), &scene, 0.5e-3)),
+    );
     let mut g = c.benchmark_group("hand/workspace");
     g.sample_size(10);
     g.bench_function("pamh_2mm", |b| {

@@ -35,7 +35,11 @@ fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
     Isometry3::translation(x, y, z)
 }
 
-fn scene(palm: Isometry3<f64>, object: Option<&MeshQuery>, rest: Option<Isometry3<f64>>) -> Scene<'_> {
+fn scene(
+    palm: Isometry3<f64>,
+    object: Option<&MeshQuery>,
+    rest: Option<Isometry3<f64>>,
+) -> Scene<'_> {
     Scene {
         palm_pose: palm,
         object,
@@ -55,14 +59,20 @@ fn a_capsule_above_a_box_is_at_its_analytic_distance_and_depth() {
     let c = HandClearance::new(&hand).unwrap();
     // Face z = 0.05; core height h: signed distance h - 0.05 - 0.01.
     for (h, want) in [
-        (0.067, 0.007),   // apart
-        (0.057, -0.003),  // overlapping by 3 mm, core outside
-        (0.045, -0.015),  // core 5 mm inside: 5 + 10 mm to leave
-        (0.0, -0.037),    // near the centre: 27 mm to the x = 0.05 face + 10 mm
+        (0.067, 0.007),  // apart
+        (0.057, -0.003), // overlapping by 3 mm, core outside
+        (0.045, -0.015), // core 5 mm inside: 5 + 10 mm to leave
+        (0.0, -0.037),   // near the centre: 27 mm to the x = 0.05 face + 10 mm
     ] {
-        let r = c.check(&[], &scene(at(0.003, -0.002, h), Some(&obj), None), 0.0).unwrap();
+        let r = c
+            .check(&[], &scene(at(0.003, -0.002, h), Some(&obj), None), 0.0)
+            .unwrap();
         let p = r.smallest(PairClass::HandObject).unwrap();
-        assert!((p.signed_distance() - want).abs() < 1e-9, "h {h}: {}", p.signed_distance());
+        assert!(
+            (p.signed_distance() - want).abs() < 1e-9,
+            "h {h}: {}",
+            p.signed_distance()
+        );
         assert_eq!(&*p.link, "palm");
         assert!((p.penetration() - (-want).max(0.0)).abs() < 1e-9);
         assert_eq!(r.is_clear(), want >= 0.0);
@@ -98,7 +108,9 @@ fn a_box_link_uses_the_general_path_with_exact_depths() {
         // its 20 mm width.
         (0.0, -0.05, 1e-9),
     ] {
-        let r = c.check(&[], &scene(at(0.01, 0.0, h), Some(&obj), None), 0.0).unwrap();
+        let r = c
+            .check(&[], &scene(at(0.01, 0.0, h), Some(&obj), None), 0.0)
+            .unwrap();
         let d = r.object[0].signed_distance();
         assert!((d - want).abs() < tol, "h {h}: {d}");
     }
@@ -126,12 +138,24 @@ fn the_hole_of_a_torus_is_free_where_its_convex_hull_is_not() {
     // the capsule collides.
     use parry3d_f64::math::{Pose, Vector};
     use parry3d_f64::shape::{Capsule, ConvexPolyhedron};
-    let pts: Vec<Vector> = m.vertices.iter().map(|v| Vector::new(v.x, v.y, v.z)).collect();
+    let pts: Vec<Vector> = m
+        .vertices
+        .iter()
+        .map(|v| Vector::new(v.x, v.y, v.z))
+        .collect();
     let hull = ConvexPolyhedron::from_convex_hull(&pts).unwrap();
-    let cap = Capsule::new(Vector::new(0.0, 0.0, -0.03), Vector::new(0.0, 0.0, 0.03), 0.01);
-    assert!(parry3d_f64::query::intersection_test(&Pose::IDENTITY, &hull, &Pose::IDENTITY, &cap).unwrap().intersecting);
+    let cap = Capsule::new(
+        Vector::new(0.0, 0.0, -0.03),
+        Vector::new(0.0, 0.0, 0.03),
+        0.01,
+    );
+    assert!(
+        parry3d_f64::query::intersection_test(&Pose::IDENTITY, &hull, &Pose::IDENTITY, &cap)
+            .unwrap()
+            .intersecting
+    );
     // Moved onto the tube, it overlaps it by a known depth: the core 50 mm
-    // out along x in the plane z = 0.022 above the tube's top at 15 mm... 
+    // out along x in the plane z = 0.022 above the tube's top at 15 mm...
     // a ball-like check instead: the core's nearest point 7 mm above the
     // tube top (z = 0.015 at radius 50 mm, a vertex ring) less the radius.
     let flat = at(0.05, 0.0, 0.015 + 0.007);
@@ -151,9 +175,15 @@ fn the_table_plane_is_met_at_known_heights() {
     // Object y is the table's up: the capsule (along x) at table height
     // 0.1 + y, its lowest point 10 mm lower.
     for (y, want) in [(0.03, 0.12), (-0.105, -0.015), (-0.09, 0.0)] {
-        let r = c.check(&[], &scene(at(0.0, y, 0.0), None, Some(rest)), 0.0).unwrap();
+        let r = c
+            .check(&[], &scene(at(0.0, y, 0.0), None, Some(rest)), 0.0)
+            .unwrap();
         let t = r.smallest(PairClass::HandTable).unwrap();
-        assert!((t.signed_distance() - want).abs() < 1e-12, "{y}: {}", t.signed_distance());
+        assert!(
+            (t.signed_distance() - want).abs() < 1e-12,
+            "{y}: {}",
+            t.signed_distance()
+        );
         assert!(r.object.is_empty());
     }
     // A cube of 20 mm turned 45 deg about the horizontal x axis: its lowest
@@ -163,9 +193,15 @@ fn the_table_plane_is_met_at_known_heights() {
         half_extents: Vector3::new(0.01, 0.01, 0.01),
     }]);
     let c = HandClearance::new(&cube).unwrap();
-    let r = c.check(&[], &scene(at(0.0, 0.2, 0.0), None, Some(rest)), 0.0).unwrap();
+    let r = c
+        .check(&[], &scene(at(0.0, 0.2, 0.0), None, Some(rest)), 0.0)
+        .unwrap();
     let want = 0.3 - 0.01 * 2f64.sqrt();
-    assert!((r.table[0].signed_distance() - want).abs() < 1e-12, "{}", r.table[0].signed_distance());
+    assert!(
+        (r.table[0].signed_distance() - want).abs() < 1e-12,
+        "{}",
+        r.table[0].signed_distance()
+    );
     // The witness on the table is the foot of the lowest point.
     let foot = rest * Point3::from(r.table[0].separation.point_b);
     assert!(foot.z.abs() < 1e-12);
@@ -180,18 +216,32 @@ fn crossing_fixed_digits_are_found_even_outside_the_collision_space() {
         q[0] = psi;
         // Contacts far above the hand: in no workspace, so not in CS.
         let far = Vector3::new(0.0, 0.0, 1.0);
-        let checks = check_grasp_interference(&h.model, &ws, &q, &[(0, far), (finger, far)]).unwrap();
+        let checks =
+            check_grasp_interference(&h.model, &ws, &q, &[(0, far), (finger, far)]).unwrap();
         let pair = checks.iter().find(|c| c.fingers == (0, finger)).unwrap();
         assert!(!pair.in_collision_space);
         // Thumb base 45 mm out, the finger's 35 mm: cores 10 mm apart, two
         // 7 mm capsules overlap by 4 mm.
-        assert!((pair.distance - (0.010 - 0.014)).abs() < 1e-12, "{}", pair.distance);
+        assert!(
+            (pair.distance - (0.010 - 0.014)).abs() < 1e-12,
+            "{}",
+            pair.distance
+        );
         assert!(pair.collides());
         // The posed clearance names the two fixed digits.
         let c = HandClearance::new(&h.model).unwrap();
-        let r = c.check(&q, &scene(Isometry3::identity(), None, None), PLANNER_TOLERANCE).unwrap();
+        let r = c
+            .check(
+                &q,
+                &scene(Isometry3::identity(), None, None),
+                PLANNER_TOLERANCE,
+            )
+            .unwrap();
         let w = r.worst().unwrap();
-        assert_eq!((&*w.link, &*w.other), ("f0_d1", format!("f{finger}_d1").as_str()));
+        assert_eq!(
+            (&*w.link, &*w.other),
+            ("f0_d1", format!("f{finger}_d1").as_str())
+        );
         assert!((w.penetration() - 0.004).abs() < 1e-12);
         assert!(!r.is_clear());
     }
@@ -201,7 +251,9 @@ fn crossing_fixed_digits_are_found_even_outside_the_collision_space() {
 fn a_finger_curled_into_the_palm_is_found() {
     let h = Pamh::builtin();
     let c = HandClearance::new(&h.model).unwrap();
-    let straight = c.check(&[0.0; 7], &scene(Isometry3::identity(), None, None), 0.0).unwrap();
+    let straight = c
+        .check(&[0.0; 7], &scene(Isometry3::identity(), None, None), 0.0)
+        .unwrap();
     assert!(straight.is_clear(), "{:?}", straight.worst());
     // Finger 1 bent 90 deg at both joints: digit 2 across at 30 mm above the
     // palm, digit 3 straight down at y = -10 mm on the palm's straight edge
@@ -210,12 +262,30 @@ fn a_finger_curled_into_the_palm_is_found() {
     let mut q = vec![0.0; 7];
     q[3] = FRAC_PI_2;
     q[4] = FRAC_PI_2;
-    let r = c.check(&q, &scene(Isometry3::identity(), None, None), PLANNER_TOLERANCE).unwrap();
+    let r = c
+        .check(
+            &q,
+            &scene(Isometry3::identity(), None, None),
+            PLANNER_TOLERANCE,
+        )
+        .unwrap();
     let w = r.worst().unwrap();
     assert_eq!((&*w.link, &*w.other), ("palm", "f1_d3"));
-    assert!((w.signed_distance() + 0.007).abs() < 1e-6, "{}", w.signed_distance());
-    let d2 = r.hand.iter().find(|p| &*p.link == "palm" && &*p.other == "f1_d2").unwrap();
-    assert!((d2.signed_distance() - 0.023).abs() < 1e-6, "{}", d2.signed_distance());
+    assert!(
+        (w.signed_distance() + 0.007).abs() < 1e-6,
+        "{}",
+        w.signed_distance()
+    );
+    let d2 = r
+        .hand
+        .iter()
+        .find(|p| &*p.link == "palm" && &*p.other == "f1_d2")
+        .unwrap();
+    assert!(
+        (d2.signed_distance() - 0.023).abs() < 1e-6,
+        "{}",
+        d2.signed_distance()
+    );
     assert!(!r.is_clear());
 }
 
@@ -223,22 +293,32 @@ fn a_finger_curled_into_the_palm_is_found() {
 fn the_skip_list_is_the_adjacent_pairs_and_the_allowed_ones() {
     let h = Pamh::builtin();
     let c = HandClearance::new(&h.model).unwrap();
-    let r = c.check(&[0.0; 7], &scene(Isometry3::identity(), None, None), 0.0).unwrap();
+    let r = c
+        .check(&[0.0; 7], &scene(Isometry3::identity(), None, None), 0.0)
+        .unwrap();
     // Ten links with geometry: 45 pairs, 9 adjacent (palm-d1 through the
     // geometry-free d0 carriages, d1-d2, d2-d3 per finger), 36 checked.
     assert_eq!(r.skipped.len(), 9);
     assert!(r.skipped.iter().all(|s| s.reason == SkipReason::Adjacent));
     assert!(r.skipped.iter().any(|s| s.a == "palm" && s.b == "f0_d1"));
     assert_eq!(r.hand.len(), 36);
-    assert!(r.hand.iter().any(|p| &*p.link == "palm" && &*p.other == "f2_d3"));
+    assert!(r
+        .hand
+        .iter()
+        .any(|p| &*p.link == "palm" && &*p.other == "f2_d3"));
     assert_eq!(r.without_geometry.len(), 6);
     // Allowing the crossing digits silences them, and says so.
     let c = HandClearance::with_allowed(&h.model, &[("f1_d1", "f0_d1")]).unwrap();
     let mut q = vec![0.0; 7];
     q[0] = FRAC_PI_2;
-    let r = c.check(&q, &scene(Isometry3::identity(), None, None), 0.0).unwrap();
+    let r = c
+        .check(&q, &scene(Isometry3::identity(), None, None), 0.0)
+        .unwrap();
     assert_eq!(r.hand.len(), 35);
-    assert!(!r.hand.iter().any(|p| &*p.link == "f0_d1" && &*p.other == "f1_d1"));
+    assert!(!r
+        .hand
+        .iter()
+        .any(|p| &*p.link == "f0_d1" && &*p.other == "f1_d1"));
     assert!(r
         .skipped
         .iter()
@@ -255,7 +335,11 @@ fn random_pose(rng: &mut ChaCha8Rng, reach: f64) -> Isometry3<f64> {
         rng.gen_range(-reach..reach),
         rng.gen_range(-reach..reach),
     );
-    let axis = Vector3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0));
+    let axis = Vector3::new(
+        rng.gen_range(-1.0..1.0),
+        rng.gen_range(-1.0..1.0),
+        rng.gen_range(-1.0..1.0),
+    );
     Isometry3::new(t, axis)
 }
 
@@ -279,12 +363,23 @@ fn moving_object_hand_and_table_together_changes_no_distance() {
             &g.translation.vector,
         );
         let moved_obj = MeshQuery::new(&moved).unwrap();
-        let a = c.check(&q, &scene(palm, Some(&obj), Some(rest)), 0.0).unwrap();
+        let a = c
+            .check(&q, &scene(palm, Some(&obj), Some(rest)), 0.0)
+            .unwrap();
         let b = c
-            .check(&q, &scene(g * palm, Some(&moved_obj), Some(rest * g.inverse())), 0.0)
+            .check(
+                &q,
+                &scene(g * palm, Some(&moved_obj), Some(rest * g.inverse())),
+                0.0,
+            )
             .unwrap();
         let all = |r: &feelgrasp::hand::ClearanceReport| -> Vec<f64> {
-            r.object.iter().chain(&r.table).chain(&r.hand).map(|p| p.signed_distance()).collect()
+            r.object
+                .iter()
+                .chain(&r.table)
+                .chain(&r.hand)
+                .map(|p| p.signed_distance())
+                .collect()
         };
         let (da, db) = (all(&a), all(&b));
         assert_eq!(da.len(), db.len());
@@ -354,7 +449,10 @@ fn random_capsules_against_a_torus_agree_with_dense_samples() {
             assert!(d < 0.0, "a sample is inside but the distance is {d}");
         }
     }
-    assert!(apart >= 5 && overlapping >= 3, "{apart} apart, {overlapping} overlapping");
+    assert!(
+        apart >= 5 && overlapping >= 3,
+        "{apart} apart, {overlapping} overlapping"
+    );
 }
 
 #[test]
@@ -367,17 +465,31 @@ fn degenerate_input_gives_errors_or_documented_answers() {
         radius: 0.01,
     }]);
     let c = HandClearance::new(&ball).unwrap();
-    let r = c.check(&[], &scene(at(0.0, 0.0, 0.07), Some(&obj), None), 0.0).unwrap();
+    let r = c
+        .check(&[], &scene(at(0.0, 0.0, 0.07), Some(&obj), None), 0.0)
+        .unwrap();
     assert!((r.object[0].signed_distance() - 0.01).abs() < 1e-9);
     // A zero radius, a NaN end, a flat hull: errors naming the link.
     for s in [
         capsule_x(0.01, 0.0),
-        Shape::Capsule { a: Vector3::new(f64::NAN, 0.0, 0.0), b: Vector3::zeros(), radius: 0.01 },
+        Shape::Capsule {
+            a: Vector3::new(f64::NAN, 0.0, 0.0),
+            b: Vector3::zeros(),
+            radius: 0.01,
+        },
         Shape::Hull {
-            vertices: vec![Vector3::zeros(), Vector3::x(), Vector3::y(), Vector3::new(1.0, 1.0, 0.0)],
+            vertices: vec![
+                Vector3::zeros(),
+                Vector3::x(),
+                Vector3::y(),
+                Vector3::new(1.0, 1.0, 0.0),
+            ],
             triangles: vec![[0, 1, 2], [1, 3, 2]],
         },
-        Shape::Cuboid { pose: Isometry3::identity(), half_extents: Vector3::new(0.01, 0.0, 0.01) },
+        Shape::Cuboid {
+            pose: Isometry3::identity(),
+            half_extents: Vector3::new(0.01, 0.0, 0.01),
+        },
     ] {
         match HandClearance::new(&one_link(vec![s])) {
             Err(HandError::Geometry(m)) => assert!(m.contains("palm"), "{m}"),
@@ -391,32 +503,51 @@ fn degenerate_input_gives_errors_or_documented_answers() {
         scale: Vector3::repeat(1.0),
     }]);
     match HandClearance::new(&unloaded) {
-        Err(HandError::Unsupported(m)) => assert!(m.contains("palm") && m.contains("hand.dae"), "{m}"),
+        Err(HandError::Unsupported(m)) => {
+            assert!(m.contains("palm") && m.contains("hand.dae"), "{m}")
+        }
         other => panic!("{other:?}"),
     }
     // A link with no geometry: nothing to measure, and the report says so.
     let empty = one_link(vec![]);
     let r = HandClearance::new(&empty)
         .unwrap()
-        .check(&[], &scene(Isometry3::identity(), Some(&obj), Some(Isometry3::identity())), 0.0)
+        .check(
+            &[],
+            &scene(
+                Isometry3::identity(),
+                Some(&obj),
+                Some(Isometry3::identity()),
+            ),
+            0.0,
+        )
         .unwrap();
     assert!(r.object.is_empty() && r.table.is_empty() && r.hand.is_empty());
     assert_eq!(r.without_geometry, ["palm"]);
     assert!(r.is_clear() && r.worst().is_none());
     // An empty object mesh cannot be prepared for queries.
-    let none = Mesh { vertices: vec![], faces: vec![], name: "empty".into() };
+    let none = Mesh {
+        vertices: vec![],
+        faces: vec![],
+        name: "empty".into(),
+    };
     assert!(MeshQuery::new(&none).is_err());
     // Bad tolerance, an unsigned object query, a non-finite pose.
     let c = HandClearance::new(&one_link(vec![capsule_x(0.01, 0.01)])).unwrap();
     let s = scene(at(0.0, 0.0, 0.2), Some(&obj), None);
     for tol in [f64::NAN, -1e-3, f64::INFINITY] {
-        assert!(matches!(c.check(&[], &s, tol), Err(HandError::BadArgument(_))));
+        assert!(matches!(
+            c.check(&[], &s, tol),
+            Err(HandError::BadArgument(_))
+        ));
     }
     let unsigned = MeshQuery::unsigned(&box_mesh(Vector3::repeat(0.1), 1).unwrap()).unwrap();
     assert!(matches!(
         c.check(&[], &scene(at(0.0, 0.0, 0.2), Some(&unsigned), None), 0.0),
         Err(HandError::BadArgument(_))
     ));
-    assert!(c.check(&[], &scene(at(f64::NAN, 0.0, 0.0), Some(&obj), None), 0.0).is_err());
+    assert!(c
+        .check(&[], &scene(at(f64::NAN, 0.0, 0.0), Some(&obj), None), 0.0)
+        .is_err());
     assert!(c.check(&[0.0], &s, 0.0).is_err());
 }

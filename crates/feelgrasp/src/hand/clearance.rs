@@ -10,7 +10,7 @@
 //!   triangles, and the mesh's pseudo-normal inside test (Bærentzen and
 //!   Aanæs 2005) to tell a link wholly inside from one outside. A capsule or
 //!   ball is measured from its core segment: signed distance = core distance
-//!   - radius, exact both apart and overlapping while the core stays
+//!   less the radius, exact both apart and overlapping while the core stays
 //!   outside; a core wholly inside gives `-(core depth + radius)`; a core
 //!   that crosses the surface gives parry's deepest per-triangle penetration,
 //!   and at least the radius (a lower bound on the depth). Other shapes
@@ -139,10 +139,14 @@ impl ClearanceReport {
 
     /// The worst offender over every class: the smallest signed distance.
     pub fn worst(&self) -> Option<&Proximity> {
-        [PairClass::HandObject, PairClass::HandTable, PairClass::HandHand]
-            .into_iter()
-            .filter_map(|c| self.smallest(c))
-            .min_by(|a, b| a.signed_distance().total_cmp(&b.signed_distance()))
+        [
+            PairClass::HandObject,
+            PairClass::HandTable,
+            PairClass::HandHand,
+        ]
+        .into_iter()
+        .filter_map(|c| self.smallest(c))
+        .min_by(|a, b| a.signed_distance().total_cmp(&b.signed_distance()))
     }
 
     /// Every penetration, deepest first.
@@ -246,7 +250,11 @@ impl HandClearance {
         }
         Ok(HandClearance {
             hand: hand.clone(),
-            names: hand.links.iter().map(|l| Arc::from(l.name.as_str())).collect(),
+            names: hand
+                .links
+                .iter()
+                .map(|l| Arc::from(l.name.as_str()))
+                .collect(),
             without_geometry: (0..n)
                 .filter(|&l| shapes[l].is_empty())
                 .map(|l| hand.links[l].name.clone())
@@ -390,9 +398,11 @@ fn table_separation(
         }
         None => {
             let pose = to_pose(&(w * s.local));
-            let sm = s.shape.0.as_support_map().ok_or_else(|| {
-                HandError::Geometry("a link shape has no support map".into())
-            })?;
+            let sm = s
+                .shape
+                .0
+                .as_support_map()
+                .ok_or_else(|| HandError::Geometry("a link shape has no support map".into()))?;
             nv(sm.support_point(&pose, pv(&-up)))
         }
     };
@@ -475,9 +485,11 @@ fn object_separation(w: &Isometry3<f64>, s: &LinkShape, mesh: &MeshQuery) -> Res
             }
             // Wholly inside: the distance out plus the shape's width that way.
             let u = (q - p) / d;
-            let sm = s.shape.0.as_support_map().ok_or_else(|| {
-                HandError::Geometry("a link shape has no support map".into())
-            })?;
+            let sm = s
+                .shape
+                .0
+                .as_support_map()
+                .ok_or_else(|| HandError::Geometry("a link shape has no support map".into()))?;
             let hi = nv(sm.support_point(&pose, pv(&u))).dot(&u);
             let lo = nv(sm.support_point(&pose, pv(&-u))).dot(&u);
             Ok(Separation {

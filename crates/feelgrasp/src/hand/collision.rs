@@ -40,7 +40,10 @@ pub(crate) fn nv(p: Vector) -> Vector3<f64> {
 /// An nalgebra isometry as a parry pose.
 pub(crate) fn to_pose(w: &Isometry3<f64>) -> Pose {
     let q = w.rotation.into_inner().coords;
-    Pose::from_parts(pv(&w.translation.vector), Rot3::from_xyzw(q.x, q.y, q.z, q.w))
+    Pose::from_parts(
+        pv(&w.translation.vector),
+        Rot3::from_xyzw(q.x, q.y, q.z, q.w),
+    )
 }
 
 /// Closest points of segments `p0 p1` and `q0 q1` (Ericson, Real-Time
@@ -153,7 +156,9 @@ pub fn prepare_shape(link: &str, s: &Shape) -> Result<LinkShape> {
         }
         Shape::Sphere { center, radius } => {
             if !(finite(center) && radius.is_finite() && *radius > 0.0) {
-                return Err(bad("sphere with a non-finite centre or a non-positive radius"));
+                return Err(bad(
+                    "sphere with a non-finite centre or a non-positive radius",
+                ));
             }
             LinkShape {
                 local: Isometry3::translation(center.x, center.y, center.z),
@@ -162,9 +167,7 @@ pub fn prepare_shape(link: &str, s: &Shape) -> Result<LinkShape> {
             }
         }
         Shape::Cuboid { pose, half_extents } => {
-            if !(finite_pose(pose)
-                && finite(half_extents)
-                && half_extents.iter().all(|h| *h > 0.0))
+            if !(finite_pose(pose) && finite(half_extents) && half_extents.iter().all(|h| *h > 0.0))
             {
                 return Err(bad("box with a non-finite pose or a non-positive side"));
             }
@@ -202,7 +205,9 @@ pub fn prepare_shape(link: &str, s: &Shape) -> Result<LinkShape> {
                 && radius.is_finite()
                 && *radius > 0.0)
             {
-                return Err(bad("cylinder with a non-finite pose or a non-positive size"));
+                return Err(bad(
+                    "cylinder with a non-finite pose or a non-positive size",
+                ));
             }
             // parry's cylinders lie along y; turn y onto the URDF z axis.
             LinkShape {
@@ -221,7 +226,9 @@ pub fn prepare_shape(link: &str, s: &Shape) -> Result<LinkShape> {
                 || !vertices.iter().all(finite)
                 || triangles.iter().flatten().any(|&i| i as usize >= n)
             {
-                return Err(bad("convex hull with too few, non-finite or missing vertices"));
+                return Err(bad(
+                    "convex hull with too few, non-finite or missing vertices",
+                ));
             }
             let pts: Vec<Vector> = vertices.iter().map(pv).collect();
             let hull = catch_unwind(AssertUnwindSafe(|| {
@@ -323,9 +330,7 @@ pub(crate) fn parry_separation(
             }
         }
         ClosestPoints::Intersecting => {
-            let c = guarded(what, || {
-                parry3d_f64::query::contact(pa, a, pb, b, 0.0).ok()
-            })?;
+            let c = guarded(what, || parry3d_f64::query::contact(pa, a, pb, b, 0.0).ok())?;
             match c {
                 Some(c) => Separation {
                     signed_distance: c.dist.min(0.0),
@@ -367,14 +372,9 @@ pub(crate) fn shape_separation(
 ) -> Result<Separation> {
     if let (Some((a0, a1, ra)), Some((b0, b1, rb))) = (a.core, b.core) {
         let p = |w: &Isometry3<f64>, x: &Vector3<f64>| (w * Point3::from(*x)).coords;
-        let (ca, cb) =
-            segment_segment_closest(&p(wa, &a0), &p(wa, &a1), &p(wb, &b0), &p(wb, &b1));
+        let (ca, cb) = segment_segment_closest(&p(wa, &a0), &p(wa, &a1), &p(wb, &b0), &p(wb, &b1));
         let d = (cb - ca).norm();
-        let u = if d > 0.0 {
-            (cb - ca) / d
-        } else {
-            Vector3::x()
-        };
+        let u = if d > 0.0 { (cb - ca) / d } else { Vector3::x() };
         return Ok(Separation {
             signed_distance: d - ra - rb,
             point_a: ca + u * ra,
@@ -556,7 +556,9 @@ pub fn check_grasp_interference(
             )));
         }
         if contacts[..a].iter().any(|&(g, _)| g == f) {
-            return Err(HandError::BadArgument(format!("two contacts on finger {f}")));
+            return Err(HandError::BadArgument(format!(
+                "two contacts on finger {f}"
+            )));
         }
     }
     let poses = hand.link_poses(q)?;

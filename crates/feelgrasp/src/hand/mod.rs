@@ -42,10 +42,10 @@ pub mod urdf_out;
 pub mod voxel;
 pub mod workspace;
 
-pub use clearance::{ClearanceReport, HandClearance, PairClass, Proximity, Scene};
 pub use actuation::{
     Actuator, DriveResponse, DriveState, FingerForce, ForceCheck, JointServo, ServoMode,
 };
+pub use clearance::{ClearanceReport, HandClearance, PairClass, Proximity, Scene};
 pub use error::{HandError, Result};
 pub use fk::TaxelPose;
 pub use ik_dls::{DlsOptions, DlsSolution, PointTarget, IK_NORMAL_TOLERANCE, IK_TOLERANCE};
