@@ -1,5 +1,5 @@
 //! Hand benchmarks: analytic IK of one PAMH finger, FK of all 7 joints with
-//! the 63 taxels, workspace at 2 mm. Run with `cargo bench -p feelgrasp --bench hand`.
+//! the 63 taxels, workspace at 2 mm, the full clearance of a posed PAMH. Run with `cargo bench -p feelgrasp --bench hand`.
 
 use std::hint::black_box;
 
@@ -44,7 +44,12 @@ fn bench(c: &mut Criterion) {
     let obj = feelgrasp::object::queries::MeshQuery::new(&sphere).unwrap();
     let checker = feelgrasp::hand::HandClearance::new(&pamh.model).unwrap();
     let scene = feelgrasp::hand::Scene {
-        palm_pose: Isometry3::translation(-0.02, 0.0, -0.10),
+        // From the side, palm normal along +x, 160 mm from the centre: the
+        // fingers around the sphere, some touching it.
+        palm_pose: Isometry3::new(
+            Vector3::new(-0.16, 0.0, 0.0),
+            Vector3::y() * std::f64::consts::FRAC_PI_2,
+        ),
         object: Some(&obj),
         resting_pose: Some(Isometry3::translation(0.0, 0.0, 0.04)),
     };

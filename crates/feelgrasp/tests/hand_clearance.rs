@@ -62,7 +62,7 @@ fn a_capsule_above_a_box_is_at_its_analytic_distance_and_depth() {
         (0.067, 0.007),  // apart
         (0.057, -0.003), // overlapping by 3 mm, core outside
         (0.045, -0.015), // core 5 mm inside: 5 + 10 mm to leave
-        (0.0, -0.037),   // near the centre: 27 mm to the x = 0.05 face + 10 mm
+        (0.0, -0.058),   // inside: the deepest core point 48 mm deep (y = -2 mm), + 10 mm
     ] {
         let r = c
             .check(&[], &scene(at(0.003, -0.002, h), Some(&obj), None), 0.0)

@@ -9,11 +9,13 @@
 //!   convex hull): parry's closest points between the link shape and the
 //!   triangles, and the mesh's pseudo-normal inside test (Bærentzen and
 //!   Aanæs 2005) to tell a link wholly inside from one outside. A capsule or
-//!   ball is measured from its core segment: signed distance = core distance
-//!   less the radius, exact both apart and overlapping while the core stays
-//!   outside; a core wholly inside gives `-(core depth + radius)`; a core
-//!   that crosses the surface gives parry's deepest per-triangle penetration,
-//!   and at least the radius (a lower bound on the depth). Other shapes
+//!   ball is measured from its core segment: signed distance = the
+//!   smallest signed distance of a core point less the radius. Apart, this
+//!   is the exact distance (parry's segment-to-mesh closest points); when
+//!   the core stays outside but the capsule overlaps, the exact depth of the
+//!   deepest ball of the capsule; when the core reaches inside, the depth of
+//!   its deepest point (golden-section search along the core: exact for a
+//!   convex object, a lower bound otherwise) plus the radius. Other shapes
 //!   (boxes, cylinders, hulls) use parry's contact (EPA) when they overlap,
 //!   and when wholly inside: the distance to the surface plus the shape's
 //!   width along that direction.
@@ -415,14 +417,24 @@ fn table_separation(
 }
 
 /// Closest points between a shape at `pose` and the mesh (at the identity);
-/// `None` when they intersect.
+/// `None` when they intersect. The distance comes first (a best-first
+/// descent of the mesh's tree), then the witness points within just that
+/// margin: asking for them with no margin visits far more triangles.
 fn mesh_closest(
     pose: &Pose,
     shape: &dyn parry3d_f64::shape::Shape,
     mesh: &MeshQuery,
 ) -> Result<Option<(Vector3<f64>, Vector3<f64>)>> {
+    let d = guarded("link-object distance", || {
+        parry3d_f64::query::distance(pose, shape, &Pose::IDENTITY, mesh.trimesh()).ok()
+    })?
+    .distance;
+    if d <= 0.0 {
+        return Ok(None);
+    }
+    let margin = d * (1.0 + 1e-9) + 1e-15;
     let cp = guarded("link-object distance", || {
-        parry3d_f64::query::closest_points(pose, shape, &Pose::IDENTITY, mesh.trimesh(), f64::MAX)
+        parry3d_f64::query::closest_points(pose, shape, &Pose::IDENTITY, mesh.trimesh(), margin)
             .ok()
     })?;
     match cp {
@@ -438,39 +450,92 @@ fn inside(mesh: &MeshQuery, p: &Vector3<f64>) -> bool {
     mesh.trimesh().contains_local_point(pv(p))
 }
 
+/// The deepest point of the core segment `a b` in the object: the smallest
+/// signed distance along it by golden-section search (exact for a convex
+/// object, whose signed distance is convex along a line; a local minimum,
+/// so a lower bound on the depth, for a non-convex one), ends included.
+fn deepest_core_point(mesh: &MeshQuery, a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
+    let at = |t: f64| a + (b - a) * t;
+    let sd = |t: f64| mesh.signed_distance(&at(t));
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let (mut x1, mut x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+    let (mut f1, mut f2) = (sd(x1), sd(x2));
+    // 0.618^40 of the core length: far below a micrometre.
+    for _ in 0..40 {
+        if f1 <= f2 {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - g * (hi - lo);
+            f1 = sd(x1);
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + g * (hi - lo);
+            f2 = sd(x2);
+        }
+    }
+    let mid = 0.5 * (lo + hi);
+    [0.0, 1.0, mid]
+        .into_iter()
+        .map(|t| (sd(t), t))
+        .min_by(|x, y| x.0.total_cmp(&y.0))
+        .map_or(*a, |(_, t)| at(t))
+}
+
 /// Signed distance of one shape of a link at `w` to the object mesh.
 fn object_separation(w: &Isometry3<f64>, s: &LinkShape, mesh: &MeshQuery) -> Result<Separation> {
     let pose = to_pose(&(w * s.local));
     if let Some((a, b, r)) = s.core {
         let (a, b) = ((w * Point3::from(a)).coords, (w * Point3::from(b)).coords);
-        let closest = if (b - a).norm() <= 1e-12 * (1.0 + a.norm()) {
-            // A point core: project it.
-            let c = mesh.closest_point(&a);
-            if c.signed_distance == 0.0 {
-                None
-            } else {
-                Some((a, c.point))
-            }
+        let point_core = (b - a).norm() <= 1e-12 * (1.0 + a.norm());
+        let closest = if point_core {
+            None
         } else {
             mesh_closest(&Pose::IDENTITY, &Segment::new(pv(&a), pv(&b)), mesh)?
         };
         if let Some((p, q)) = closest {
-            let d = (q - p).norm();
-            let u = (q - p) / d;
-            let sign = if inside(mesh, &p) { -1.0 } else { 1.0 };
-            // Outside: the surface point nearest the core, less the radius.
-            // Inside: the link must move d + r along u to leave.
-            return Ok(Separation {
-                signed_distance: sign * d - r,
-                point_a: p + u * (sign * r),
-                point_b: q,
-            });
+            if !inside(mesh, &p) {
+                // Outside: the surface point nearest the core, less the radius.
+                let d = (q - p).norm();
+                let u = (q - p) / d;
+                return Ok(Separation {
+                    signed_distance: d - r,
+                    point_a: p + u * r,
+                    point_b: q,
+                });
+            }
         }
-        // The core crosses the surface: at least the radius deep.
-        let c = contact_with_mesh(&pose, s, mesh)?;
-        return Ok(Separation {
-            signed_distance: c.signed_distance.min(-r),
-            ..c
+        // Inside or crossing the surface: the deepest core point, its depth
+        // plus the radius.
+        let c = if point_core {
+            a
+        } else {
+            deepest_core_point(mesh, &a, &b)
+        };
+        let cp = mesh.closest_point(&c);
+        let sd = cp.signed_distance.min(0.0);
+        let gap = cp.point - c;
+        let u = if gap.norm() > 0.0 {
+            gap / gap.norm()
+        } else {
+            Vector3::zeros()
+        };
+        return Ok(if cp.signed_distance > 0.0 && point_core {
+            // A ball centre outside: its distance less the radius.
+            Separation {
+                signed_distance: cp.signed_distance - r,
+                point_a: c + u * r,
+                point_b: cp.point,
+            }
+        } else {
+            Separation {
+                signed_distance: sd - r,
+                point_a: c - u * r,
+                point_b: cp.point,
+            }
         });
     }
     match mesh_closest(&pose, s.shape.0.as_ref(), mesh)? {
