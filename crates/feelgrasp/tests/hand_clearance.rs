@@ -551,3 +551,31 @@ fn degenerate_input_gives_errors_or_documented_answers() {
         .is_err());
     assert!(c.check(&[0.0], &s, 0.0).is_err());
 }
+
+proptest::proptest! {
+    #[test]
+    fn segment_triangle_distance_matches_dense_sampling(
+        p in proptest::array::uniform3(-1.0f64..1.0), q in proptest::array::uniform3(-1.0f64..1.0),
+        a in proptest::array::uniform3(-1.0f64..1.0), b in proptest::array::uniform3(-1.0f64..1.0),
+        c in proptest::array::uniform3(-1.0f64..1.0),
+    ) {
+        use feelgrasp::hand::segment_mesh::segment_triangle_closest;
+        let v = |x: [f64; 3]| Vector3::from(x);
+        let (p, q, a, b, c) = (v(p), v(q), v(a), v(b), v(c));
+        proptest::prop_assume!((b - a).cross(&(c - a)).norm() > 1e-3);
+        let (s, t) = segment_triangle_closest(&p, &q, &a, &b, &c);
+        let exact = (s - t).norm();
+        // parry's point-triangle distance over dense samples of the segment.
+        let tri = Mesh::new("tri", vec![a, b, c], vec![[0, 1, 2]]).unwrap();
+        let mq = MeshQuery::unsigned(&tri).unwrap();
+        let n = 2000;
+        let sampled = (0..=n)
+            .map(|k| mq.distance(&(p + (q - p) * (k as f64 / n as f64))))
+            .fold(f64::INFINITY, f64::min);
+        proptest::prop_assert!(exact <= sampled + 1e-9, "{exact} > {sampled}");
+        proptest::prop_assert!(sampled - exact <= (q - p).norm() / n as f64 + 1e-9);
+        // The witness points lie on the segment and on the triangle.
+        proptest::prop_assert!(mq.distance(&t) < 1e-9);
+        proptest::prop_assert!(feelgrasp::hand::workspace::segment_distance(&s, &p, &q) < 1e-9);
+    }
+}

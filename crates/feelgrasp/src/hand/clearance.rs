@@ -11,7 +11,7 @@
 //!   Aanæs 2005) to tell a link wholly inside from one outside. A capsule or
 //!   ball is measured from its core segment: signed distance = the
 //!   smallest signed distance of a core point less the radius. Apart, this
-//!   is the exact distance (parry's segment-to-mesh closest points); when
+//!   is the exact distance ([`super::segment_mesh`]); when
 //!   the core stays outside but the capsule overlaps, the exact depth of the
 //!   deepest ball of the capsule; when the core reaches inside, the depth of
 //!   its deepest point (golden-section search along the core: exact for a
@@ -34,7 +34,6 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::math::Pose;
 use parry3d_f64::query::{ClosestPoints, PointQuery};
-use parry3d_f64::shape::Segment;
 
 use super::collision::{
     guarded, link_separation, nv, parry_separation, prepare_links, pv, to_pose, LinkShape,
@@ -494,10 +493,10 @@ fn object_separation(w: &Isometry3<f64>, s: &LinkShape, mesh: &MeshQuery) -> Res
         let closest = if point_core {
             None
         } else {
-            mesh_closest(&Pose::IDENTITY, &Segment::new(pv(&a), pv(&b)), mesh)?
+            super::segment_mesh::segment_mesh_closest(mesh, &a, &b)
         };
         if let Some((p, q)) = closest {
-            if !inside(mesh, &p) {
+            if p != q && !inside(mesh, &p) {
                 // Outside: the surface point nearest the core, less the radius.
                 let d = (q - p).norm();
                 let u = (q - p) / d;

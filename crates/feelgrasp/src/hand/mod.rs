@@ -35,6 +35,7 @@ pub mod jacobian;
 pub mod mesh;
 pub mod model;
 pub mod pamh;
+pub mod segment_mesh;
 pub mod side;
 pub mod stl;
 pub mod urdf_in;
