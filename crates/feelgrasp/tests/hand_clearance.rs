@@ -579,3 +579,57 @@ proptest::proptest! {
         proptest::prop_assert!(feelgrasp::hand::workspace::segment_distance(&s, &p, &q) < 1e-9);
     }
 }
+
+#[test]
+fn a_finger_with_an_unloaded_mesh_is_an_error_not_infinitely_far() {
+    use feelgrasp::hand::{Finger, Joint, JointKind};
+    // Two one-digit fingers on a bare palm; finger b's digit is a mesh that
+    // was never loaded. Its distance used to be skipped (infinity).
+    let digit = |name: &str, shapes| Link {
+        name: name.into(),
+        shapes,
+    };
+    let links = vec![
+        digit("palm", vec![]),
+        digit("a", vec![capsule_x(0.01, 0.005)]),
+        digit(
+            "b",
+            vec![Shape::Mesh {
+                pose: Isometry3::identity(),
+                filename: "b.dae".into(),
+                scale: Vector3::repeat(1.0),
+            }],
+        ),
+    ];
+    let joint = |name: &str, child, y: f64| Joint {
+        name: name.into(),
+        kind: JointKind::Fixed,
+        parent: 0,
+        child,
+        origin: at(0.0, y, 0.0),
+        axis: Vector3::z_axis(),
+        lower: 0.0,
+        upper: 0.0,
+        mimic: None,
+        actuator: feelgrasp::hand::Actuator::direct(0.0),
+    };
+    let finger = |name: &str, l| Finger {
+        name: name.into(),
+        digits: vec![l],
+        tip_link: l,
+        tip_point: Vector3::zeros(),
+        tip_normal: Vector3::x_axis(),
+    };
+    let h = HandModel::new(
+        "m",
+        links,
+        vec![joint("ja", 1, 0.0), joint("jb", 2, 0.05)],
+        vec![finger("fa", 1), finger("fb", 2)],
+        vec![],
+    )
+    .unwrap();
+    match h.finger_distance(&[], 0, 1) {
+        Err(HandError::Unsupported(m)) => assert!(m.contains("b.dae"), "{m}"),
+        other => panic!("{other:?}"),
+    }
+}
