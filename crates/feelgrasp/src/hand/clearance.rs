@@ -16,9 +16,12 @@
 //!   deepest ball of the capsule; when the core reaches inside, the depth of
 //!   its deepest point (golden-section search along the core: exact for a
 //!   convex object, a lower bound otherwise) plus the radius. Other shapes
-//!   (boxes, cylinders, hulls) use parry's contact (EPA) when they overlap,
-//!   and when wholly inside: the distance to the surface plus the shape's
-//!   width along that direction.
+//!   (boxes, cylinders, hulls) are exact apart; overlapping, they report
+//!   parry's deepest per-triangle penetration (EPA against each triangle it
+//!   crosses: exact for a shallow overlap through one face) or, for boxes
+//!   and hulls, the depth of their deepest vertex, whichever is larger (a
+//!   lower bound when the shape reaches deep between its vertices); wholly
+//!   inside, the distance to the surface plus the shape's width that way.
 //! - **Table.** The plane `z = 0` of the table frame, `+z` up, placed in the
 //!   object frame by the object's resting pose (object frame in the table
 //!   frame, DESIGN.md): the signed height of each link's lowest point, exact
@@ -460,8 +463,8 @@ fn deepest_core_point(mesh: &MeshQuery, a: &Vector3<f64>, b: &Vector3<f64>) -> V
     let (mut lo, mut hi) = (0.0, 1.0);
     let (mut x1, mut x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
     let (mut f1, mut f2) = (sd(x1), sd(x2));
-    // 0.618^40 of the core length: far below a micrometre.
-    for _ in 0..40 {
+    // 0.618^28 of the core length: below a micrometre for a 0.1 m core.
+    for _ in 0..28 {
         if f1 <= f2 {
             hi = x2;
             x2 = x1;
@@ -562,7 +565,31 @@ fn object_separation(w: &Isometry3<f64>, s: &LinkShape, mesh: &MeshQuery) -> Res
                 point_b: q,
             })
         }
-        None => contact_with_mesh(&pose, s, mesh),
+        None => {
+            let epa = contact_with_mesh(&pose, s, mesh)?;
+            // A polyhedron is at least as deep as its deepest vertex; EPA
+            // against one small triangle can report less.
+            let Some(poly) = s.shape.0.as_convex_polyhedron() else {
+                return Ok(epa);
+            };
+            let w_shape = w * s.local;
+            let deepest = poly
+                .points()
+                .iter()
+                .map(|v| {
+                    let x = (w_shape * Point3::new(v.x, v.y, v.z)).coords;
+                    (x, mesh.closest_point(&x))
+                })
+                .min_by(|a, b| a.1.signed_distance.total_cmp(&b.1.signed_distance));
+            Ok(match deepest {
+                Some((x, c)) if c.signed_distance < epa.signed_distance => Separation {
+                    signed_distance: c.signed_distance,
+                    point_a: x,
+                    point_b: c.point,
+                },
+                _ => epa,
+            })
+        }
     }
 }
 
