@@ -32,6 +32,7 @@ pub mod ik_dls;
 pub mod ik_pamh;
 pub mod inertia;
 pub mod jacobian;
+pub mod link_object;
 pub mod mesh;
 pub mod model;
 pub mod pamh;
