@@ -4,7 +4,8 @@
 //! Pennsylvania Articulated Mechanical Hand, and [`urdf_in`] loads any hand
 //! from URDF ([`urdf_out`] writes one). [`Workspace`] holds the workspace and
 //! collision space of eqs. (5)-(9); [`actuation`] the drives and force
-//! feasibility; [`collision`] the interference checks.
+//! feasibility; [`collision`] the interference checks; [`clearance`] the
+//! posed hand against the object, the table and itself.
 //!
 //! ```
 //! use feelgrasp::hand::Pamh;
@@ -21,6 +22,7 @@
 
 pub mod actuation;
 pub mod builtin;
+pub mod clearance;
 pub mod collision;
 pub mod contact_point;
 pub mod dh;
@@ -33,9 +35,11 @@ pub mod ik_pamh;
 pub mod ik_surface;
 pub mod inertia;
 pub mod jacobian;
+pub mod link_object;
 pub mod mesh;
 pub mod model;
 pub mod pamh;
+pub mod segment_mesh;
 pub mod side;
 pub mod stl;
 pub mod urdf_in;
@@ -46,6 +50,7 @@ pub mod workspace;
 pub use actuation::{
     Actuator, DriveResponse, DriveState, FingerForce, ForceCheck, JointServo, ServoMode,
 };
+pub use clearance::{ClearanceReport, HandClearance, PairClass, Proximity, Scene};
 pub use contact_point::{SurfacePoint, SurfaceSpot, TipCap};
 pub use error::{HandError, Result};
 pub use fk::TaxelPose;
