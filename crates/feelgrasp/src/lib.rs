@@ -1,23 +1,23 @@
 //! feelgrasp: grasp analysis and planning for multi-fingered hands, after
 //! Bajcsy, McCarthy and Trinkle, "Feeling by Grasping" (1984).
 //!
-//! The restraint engine:
-//! - [`screw`]: twists, wrenches, line screws and the reciprocal product;
-//! - [`grasp`]: a grasp (contacts, contact model, friction cones, centre and
-//!   torque scale) and its primitive wrenches;
-//! - [`closure`]: the paper's frictionless analysis (contrary pairs, eq. 4,
-//!   compatible twists), form closure, force closure (LP and SOCP);
-//! - [`quality`]: the Ferrari–Canny epsilon (L1 and Linf), the L1 hull
-//!   volume, and grasp-matrix singular values, by an exact 6-D method.
+//! The paper keeps, of the countless ways to grasp an object, those that pass
+//! four kinds of constraint. Each has a module:
 //!
-//! The hand:
-//! - [`hand`]: the hand model any hand fills (kinematic tree, collision
-//!   geometry, contact surfaces, taxels, actuation), PAMH built in after the
-//!   paper's eqs. (5)-(16), URDF in and out, kinematics, workspace and
-//!   collision space, force feasibility.
-//!
-//! The object: [`object`] loads and repairs meshes and describes the object
-//! (mass, class, topology, symmetry, necks, holes, patches, contact sites).
+//! 1. The goal of grasping — [`goal`]: feel, hold or manipulate, and what
+//!    each demands of the contacts.
+//! 2. The representation of the object — [`object`]: loads and repairs
+//!    meshes and describes the object (mass, resting poses, class, topology,
+//!    symmetry, necks, holes, patches, contact sites).
+//! 3. The screw analysis of restraint — [`restraint`]: twists and wrenches
+//!    ([`screw`]), contacts and friction ([`contact`], [`grasp`]), the
+//!    paper's eqs. (1)-(4), form and force closure ([`closure`]), quality
+//!    ([`quality`]) and the report of all of them for one grasp
+//!    ([`analysis`]). Its modules are re-exported here, so
+//!    `feelgrasp::closure` is `feelgrasp::restraint::closure`.
+//! 4. The model of the gripper — [`hand`]: the hand model any hand fills,
+//!    PAMH built in after the paper's eqs. (5)-(16), kinematics, the
+//!    workspace and collision space, the drives, URDF in and out.
 //!
 //! ```
 //! use feelgrasp::grasp::GraspSpec;
@@ -31,19 +31,20 @@
 //! assert!((eps - 0.2759).abs() < 5e-5);
 //! ```
 
-pub mod analysis;
-pub mod closure;
-pub mod contact;
-pub mod error;
-pub mod examples;
-pub mod grasp;
+pub mod goal;
 pub mod hand;
-pub mod linalg;
 pub mod object;
-pub mod quality;
-pub mod screw;
+pub mod restraint;
+
+pub use restraint::{analysis, closure, contact, error, examples, grasp, linalg, quality, screw};
 
 pub use analysis::{analyze, AnalysisOptions, GraspAnalysis};
 pub use contact::{Contact, ContactModel};
 pub use error::{GraspError, QualityError};
+pub use goal::{Goal, GoalError};
 pub use grasp::{Grasp, GraspSpec};
+
+/// The README's Rust example, compiled and run as a doc test.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+mod readme {}

@@ -1,11 +1,20 @@
 //! The hand: the fourth constraint of the paper, "the model of the particular
 //! gripper". A [`HandModel`] (kinematic tree, collision geometry, fingers,
 //! taxels, drives) is what the planner sees; [`Pamh`] builds the paper's
-//! Pennsylvania Articulated Mechanical Hand, and [`urdf_in`] loads any hand
-//! from URDF ([`urdf_out`] writes one). [`Workspace`] holds the workspace and
-//! collision space of eqs. (5)-(9); [`actuation`] the drives and force
-//! feasibility; [`collision`] the interference checks; [`clearance`] the
-//! posed hand against the object, the table and itself.
+//! Pennsylvania Articulated Mechanical Hand, and [`builtin`] holds the
+//! built-in hands. The rest is split by role:
+//!
+//! - [`kinematics`]: A matrices, forward kinematics, Jacobians, surface
+//!   points and inverse kinematics;
+//! - [`spaces`]: the workspace and collision space of eqs. (5)-(9)
+//!   ([`Workspace`]), the interference checks ([`collision`]) and the posed
+//!   hand against the object, the table and itself ([`clearance`]);
+//! - [`drive`]: the drives and force feasibility;
+//! - [`io`]: URDF in ([`urdf_in`]) and out ([`urdf_out`]), the side file,
+//!   STL and shape meshes, the links' inertia.
+//!
+//! Every module is also re-exported here: `hand::ik_pamh` is
+//! `hand::kinematics::ik_pamh`.
 //!
 //! ```
 //! use feelgrasp::hand::Pamh;
@@ -20,32 +29,19 @@
 // Index loops read as the formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
-pub mod actuation;
 pub mod builtin;
-pub mod clearance;
-pub mod collision;
-pub mod contact_point;
-pub mod dh;
+pub mod drive;
 pub mod error;
-pub mod fk;
-pub mod force_feasibility;
-pub mod ik_dls;
-pub mod ik_pad;
-pub mod ik_pamh;
-pub mod ik_surface;
-pub mod inertia;
-pub mod jacobian;
-pub mod link_object;
-pub mod mesh;
+pub mod io;
+pub mod kinematics;
 pub mod model;
 pub mod pamh;
-pub mod segment_mesh;
-pub mod side;
-pub mod stl;
-pub mod urdf_in;
-pub mod urdf_out;
-pub mod voxel;
-pub mod workspace;
+pub mod spaces;
+
+pub use drive::{actuation, force_feasibility};
+pub use io::{inertia, mesh, side, stl, urdf_in, urdf_out};
+pub use kinematics::{contact_point, dh, fk, ik_dls, ik_pad, ik_pamh, ik_surface, jacobian};
+pub use spaces::{clearance, collision, link_object, segment_mesh, voxel, workspace};
 
 pub use actuation::{
     Actuator, DriveResponse, DriveState, FingerForce, ForceCheck, JointServo, ServoMode,
