@@ -4,52 +4,17 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-use feelgrasp::hand::clearance::{HandClearance, PairClass, Scene, SkipReason, PLANNER_TOLERANCE};
+use feelgrasp::hand::clearance::{HandClearance, PairClass, SkipReason, PLANNER_TOLERANCE};
 use feelgrasp::hand::collision::check_grasp_interference;
-use feelgrasp::hand::{HandError, HandModel, Link, Pamh, Shape, Workspace};
-use feelgrasp::object::primitives::{box_mesh, torus};
+use feelgrasp::hand::{HandError, Pamh, Shape, Workspace};
+use feelgrasp::object::primitives::torus;
 use feelgrasp::object::queries::MeshQuery;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// A hand of one rigid link (its root) with the given shapes.
-fn one_link(shapes: Vec<Shape>) -> HandModel {
-    let links = vec![Link {
-        name: "palm".into(),
-        shapes,
-    }];
-    HandModel::new("one", links, vec![], vec![], vec![]).unwrap()
-}
-
-fn capsule_x(half: f64, r: f64) -> Shape {
-    Shape::Capsule {
-        a: Vector3::new(-half, 0.0, 0.0),
-        b: Vector3::new(half, 0.0, 0.0),
-        radius: r,
-    }
-}
-
-fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
-    Isometry3::translation(x, y, z)
-}
-
-fn scene(
-    palm: Isometry3<f64>,
-    object: Option<&MeshQuery>,
-    rest: Option<Isometry3<f64>>,
-) -> Scene<'_> {
-    Scene {
-        palm_pose: palm,
-        object,
-        resting_pose: rest,
-    }
-}
-
-/// A 100 mm cube centred at the origin.
-fn cube() -> MeshQuery {
-    MeshQuery::new(&box_mesh(Vector3::new(0.1, 0.1, 0.1), 3).unwrap()).unwrap()
-}
+mod clearance_common;
+use clearance_common::{at, capsule_x, cube, one_link, scene};
 
 #[test]
 fn a_capsule_above_a_box_is_at_its_analytic_distance_and_depth() {

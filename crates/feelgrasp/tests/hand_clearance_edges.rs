@@ -2,50 +2,15 @@
 //! answers, never a panic), unloaded meshes, and the closed-form
 //! segment-triangle distance against dense samples.
 
-use feelgrasp::hand::clearance::{HandClearance, Scene};
+use feelgrasp::hand::clearance::HandClearance;
 use feelgrasp::hand::{HandError, HandModel, Link, Shape};
 use feelgrasp::object::primitives::box_mesh;
 use feelgrasp::object::queries::MeshQuery;
 use feelgrasp::object::Mesh;
 use nalgebra::{Isometry3, Vector3};
 
-/// A hand of one rigid link (its root) with the given shapes.
-fn one_link(shapes: Vec<Shape>) -> HandModel {
-    let links = vec![Link {
-        name: "palm".into(),
-        shapes,
-    }];
-    HandModel::new("one", links, vec![], vec![], vec![]).unwrap()
-}
-
-fn capsule_x(half: f64, r: f64) -> Shape {
-    Shape::Capsule {
-        a: Vector3::new(-half, 0.0, 0.0),
-        b: Vector3::new(half, 0.0, 0.0),
-        radius: r,
-    }
-}
-
-fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
-    Isometry3::translation(x, y, z)
-}
-
-fn scene(
-    palm: Isometry3<f64>,
-    object: Option<&MeshQuery>,
-    rest: Option<Isometry3<f64>>,
-) -> Scene<'_> {
-    Scene {
-        palm_pose: palm,
-        object,
-        resting_pose: rest,
-    }
-}
-
-/// A 100 mm cube centred at the origin.
-fn cube() -> MeshQuery {
-    MeshQuery::new(&box_mesh(Vector3::new(0.1, 0.1, 0.1), 3).unwrap()).unwrap()
-}
+mod clearance_common;
+use clearance_common::{at, capsule_x, cube, one_link, scene};
 
 #[test]
 fn degenerate_input_gives_errors_or_documented_answers() {
