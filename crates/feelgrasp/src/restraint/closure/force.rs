@@ -28,6 +28,25 @@ pub struct ClosureTest {
     pub margin: f64,
 }
 
+/// The rank test every closure test opens with: the rank when it is 6, else
+/// the answer — unknown when the rank cannot be computed (non-finite wrenches
+/// or a decomposition that did not converge), not closed below rank 6.
+pub(crate) fn full_rank(m: &DMatrix<f64>) -> Result<usize, ClosureTest> {
+    match rank(m) {
+        Err(_) => Err(ClosureTest {
+            rank: 0,
+            verdict: Verdict::Unknown,
+            margin: f64::NAN,
+        }),
+        Ok(r) if r < 6 => Err(ClosureTest {
+            rank: r,
+            verdict: Verdict::No,
+            margin: 0.0,
+        }),
+        Ok(r) => Ok(r),
+    }
+}
+
 /// Force closure with linearised friction cones: the primitive wrenches
 /// (cone edges, with torsion for soft fingers, or the normals when
 /// frictionless) positively span `R^6`: rank 6 and a strictly positive null
@@ -107,20 +126,10 @@ pub fn force_closure_socp(grasp: &Grasp) -> ClosureTest {
             .map(|c| DVector::from_column_slice(c.wrench.as_slice()))
             .collect::<Vec<_>>(),
     );
-    let Ok(r) = rank(&g) else {
-        return ClosureTest {
-            rank: 0,
-            verdict: Verdict::Unknown,
-            margin: f64::NAN,
-        };
+    let r = match full_rank(&g) {
+        Ok(r) => r,
+        Err(answer) => return answer,
     };
-    if r < 6 {
-        return ClosureTest {
-            rank: r,
-            verdict: Verdict::No,
-            margin: 0.0,
-        };
-    }
     let d = columns.len();
     let mut prog = ConeProgram::new(d + 1);
     // G f = 0.

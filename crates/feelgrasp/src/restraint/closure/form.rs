@@ -2,11 +2,10 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::force::ClosureTest;
+use super::force::{full_rank, ClosureTest};
 use super::lp::strictly_positive_combination;
 use super::Verdict;
 use crate::restraint::grasp::Grasp;
-use crate::restraint::linalg::rank;
 
 /// First-order form closure: the contacts' line screws positively span all
 /// wrenches, i.e. the screw matrix has **rank 6 and** a strictly positive
@@ -35,21 +34,10 @@ pub(crate) fn closure_of(vectors: &[DVector<f64>]) -> ClosureTest {
         };
     }
     let m = DMatrix::from_columns(vectors);
-    let Ok(r) = rank(&m) else {
-        // Non-finite wrenches or a decomposition that did not converge.
-        return ClosureTest {
-            rank: 0,
-            verdict: Verdict::Unknown,
-            margin: f64::NAN,
-        };
+    let r = match full_rank(&m) {
+        Ok(r) => r,
+        Err(answer) => return answer,
     };
-    if r < 6 {
-        return ClosureTest {
-            rank: r,
-            verdict: Verdict::No,
-            margin: 0.0,
-        };
-    }
     let pc = strictly_positive_combination(vectors);
     ClosureTest {
         rank: r,
