@@ -156,6 +156,12 @@ pub struct Analysis {
     pub mesh_report: MeshReport,
     /// Things to look at, e.g. a mesh too large to grasp ([`check::warnings`]).
     pub warnings: Vec<check::MeshWarning>,
+    /// The checked and repaired mesh every figure above refers to: the
+    /// face indices of [`ContactSite::face`] and of the patches are faces
+    /// of this mesh (not of the input, which repair may have welded,
+    /// re-wound or cleaned). Not serialised.
+    #[serde(skip)]
+    pub mesh: Mesh,
 }
 
 fn rows(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
@@ -297,6 +303,7 @@ pub fn analyze(mesh: &Mesh, opts: &AnalyzeOptions) -> Result<Analysis> {
         resting_poses_dropped: poses.dropped,
         mesh_report: report,
         warnings: check::warnings(&mesh),
+        mesh,
     };
     check::finite_figures(&analysis)?;
     Ok(analysis)
