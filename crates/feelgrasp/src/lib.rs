@@ -32,6 +32,7 @@
 //! ```
 
 pub mod goal;
+pub mod plan;
 pub mod hand;
 pub mod object;
 pub mod restraint;

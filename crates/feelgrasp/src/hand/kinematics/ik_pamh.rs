@@ -356,6 +356,14 @@ impl Pamh {
     /// with the distance to what the point can reach and the joints that
     /// reach the nearest point. `rest` gives the other fingers' joints.
     pub fn ik(&self, req: &IkRequest, rest: &[f64]) -> Result<IkAnswer> {
+        self.ik_with(req, rest, true)
+    }
+
+    /// [`Pamh::ik`]; without `nearest` an unreachable target is answered at
+    /// once, with an infinite distance, the target as `closest` and `rest`
+    /// as the joints (the search for the nearest reach is what costs: the
+    /// planner, which only needs to know, skips it).
+    pub(crate) fn ik_with(&self, req: &IkRequest, rest: &[f64], nearest: bool) -> Result<IkAnswer> {
         if req.finger > 2 {
             return Err(HandError::NotFound {
                 kind: "finger",
@@ -415,6 +423,13 @@ impl Pamh {
                     normal_error,
                 });
             }
+        }
+        if sols.is_empty() && !nearest {
+            return Ok(IkAnswer::Unreachable {
+                distance: f64::INFINITY,
+                closest: req.target,
+                joints: rest.to_vec(),
+            });
         }
         if sols.is_empty() {
             let (distance, closest, joints) =

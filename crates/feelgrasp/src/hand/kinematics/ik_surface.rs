@@ -231,6 +231,17 @@ impl Pamh {
     /// Surface IK by the closed form (see the module text). `rest` gives
     /// the other fingers' joints.
     pub fn ik_surface(&self, req: &SurfaceRequest, rest: &[f64]) -> Result<SurfaceAnswer> {
+        self.ik_surface_with(req, rest, true)
+    }
+
+    /// [`Pamh::ik_surface`]; without `nearest` an unreachable contact is
+    /// answered at once ([`Pamh::ik_with`]).
+    pub(crate) fn ik_surface_with(
+        &self,
+        req: &SurfaceRequest,
+        rest: &[f64],
+        nearest: bool,
+    ) -> Result<SurfaceAnswer> {
         let (n, toucher) = prepare(&self.model, req)?;
         match toucher {
             Toucher::Cap(cap) => {
@@ -249,7 +260,7 @@ impl Pamh {
                     normal: None,
                     tolerance: req.tolerance,
                 };
-                let sols = match self.ik(&ik, rest)? {
+                let sols = match self.ik_with(&ik, rest, nearest)? {
                     IkAnswer::Reached(s) | IkAnswer::NormalNotMet { solutions: s, .. } => s,
                     IkAnswer::Unreachable {
                         distance,
@@ -297,7 +308,7 @@ impl Pamh {
                     normal_error: s.normal_error,
                     joints: s.joints,
                 };
-                Ok(match self.ik(&ik, rest)? {
+                Ok(match self.ik_with(&ik, rest, nearest)? {
                     IkAnswer::Reached(s) => {
                         SurfaceAnswer::Reached(s.into_iter().map(wrap).collect())
                     }

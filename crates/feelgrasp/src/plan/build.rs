@@ -1,0 +1,153 @@
+//! A grasp that passed every stage, written out as the plan gives it:
+//! joint angles and torques by name, the contacts with their fingers,
+//! links, nearest taxels and forces, the quality figures exactly as
+//! `feelgrasp quality` computes them, the preshape and the approach.
+
+use std::collections::BTreeMap;
+
+use nalgebra::{Point3, Vector3};
+
+use super::error::{bad, Result};
+use super::schema::{arr, GoalVerdict, PlannedContact, PlannedGrasp, Pose, TouchError};
+use super::search::{Accepted, SearchContext};
+use crate::hand::model::HandModel;
+use crate::restraint::analysis::{analyze, AnalysisOptions};
+use crate::restraint::contact::ContactModel;
+use crate::restraint::grasp::{ContactSpec, GraspSpec};
+
+/// Joints whose axis lies within this angle of the palm normal are spread
+/// joints (the thumb's psi, a Barrett hand's spread), kept in the preshape.
+const SPREAD_AXIS_COS: f64 = 0.9;
+
+/// The preshape: every flexing joint half-way back to its lower limit (the
+/// open hand for the PAMH and the Barrett-like hand), spread joints as in
+/// the grasp.
+pub fn preshape(hand: &HandModel, q: &[f64]) -> Result<Vec<f64>> {
+    let poses = hand.link_poses(q)?;
+    let mut out = q.to_vec();
+    for (k, j) in hand.free_joints().enumerate() {
+        let axis = poses[j.child].rotation * j.axis.into_inner();
+        if axis.z.abs() < SPREAD_AXIS_COS {
+            out[k] = j.lower + 0.5 * (q[k] - j.lower);
+        }
+    }
+    Ok(out)
+}
+
+fn by_name(hand: &HandModel, v: &[f64]) -> BTreeMap<String, f64> {
+    hand.free_joints()
+        .zip(v)
+        .map(|(j, x)| (j.name.clone(), *x))
+        .collect()
+}
+
+/// The outward normal of `link`'s surface at `local` (link frame): from the
+/// nearest point of the core of its first round shape.
+fn surface_normal(hand: &HandModel, link: usize, local: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let (a, b, _) = hand.links[link].shapes.iter().find_map(|s| s.core())?;
+    let d = b - a;
+    let t = if d.norm_squared() > 0.0 {
+        ((local - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let out = local - (a + d * t);
+    (out.norm() > 1e-12).then(|| out.normalize())
+}
+
+/// The planned grasp of `g`, ranked `rank`.
+pub fn build_grasp(ctx: &SearchContext, g: &Accepted, rank: usize) -> Result<PlannedGrasp> {
+    let hand = ctx.gripper.model();
+    let cfg = ctx.cfg;
+    let a = ctx.analysis;
+    let q = &g.config.joints;
+    let poses = hand.link_poses(q)?;
+    let taxels = hand.taxel_poses(q)?;
+    let palm = g.config.palm;
+    let mut contacts = Vec::with_capacity(3);
+    let (mut pe, mut ne) = (0.0f64, 0.0f64);
+    for (k, t) in g.config.touches.iter().enumerate() {
+        let cand = &ctx.candidates[g.assignment.tuple[k]];
+        let world = (palm * poses[t.link] * Point3::from(t.local)).coords;
+        pe = pe.max((world - cand.point).norm());
+        if let Some(m) = surface_normal(hand, t.link, &t.local) {
+            let mw = palm.rotation * (poses[t.link].rotation * m);
+            ne = ne.max(mw.dot(&cand.normal).clamp(-1.0, 1.0).acos());
+        }
+        let nearest = hand
+            .taxels
+            .iter()
+            .zip(&taxels)
+            .filter(|(tx, _)| tx.finger == t.finger)
+            .map(|(tx, tp)| {
+                let p = (palm * Point3::from(tp.position)).coords;
+                (tx.name.clone(), (p - cand.point).norm())
+            })
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+            .map(|x| x.0);
+        contacts.push(PlannedContact {
+            point: arr(&cand.point),
+            normal: arr(&cand.normal),
+            finger: hand.fingers[t.finger].name.clone(),
+            digit: t.digit,
+            link: hand.links[t.link].name.clone(),
+            spot: t.spot.clone(),
+            link_point: arr(&t.local),
+            nearest_taxel: nearest,
+            force: g.forces.forces.get(k).map(arr).unwrap_or([0.0; 3]),
+            source: cand.source,
+            face: cand.face,
+        });
+    }
+    let (model_name, torsion) = match cfg.model {
+        ContactModel::Frictionless => ("frictionless", None),
+        ContactModel::Hard => ("hard", None),
+        ContactModel::Soft { torsion } => ("soft", Some(torsion)),
+    };
+    let spec = GraspSpec {
+        contacts: contacts
+            .iter()
+            .map(|c| ContactSpec {
+                point: c.point,
+                normal: c.normal,
+                mu: None,
+            })
+            .collect(),
+        mu: Some(cfg.mu),
+        edges: Some(cfg.edges as f64),
+        model: Some(model_name.to_string()),
+        torsion,
+        center: Some(arr(&a.center_of_mass)),
+        torque_scale: Some(a.max_radius),
+    };
+    let grasp = spec
+        .build()
+        .map_err(|e| bad("contacts", format!("the planned contacts do not form a grasp: {e}")))?;
+    let quality = analyze(&grasp, &AnalysisOptions::default());
+    let approach = palm.rotation * Vector3::z();
+    Ok(PlannedGrasp {
+        rank,
+        score: g.score(&cfg.weights()),
+        terms: g.terms,
+        palm_pose: Pose::of(&palm),
+        approach: arr(&approach),
+        approach_on_table: arr(&(ctx.on_table.rotation * approach)),
+        preshape: by_name(hand, &preshape(hand, q)?),
+        joint_angles: by_name(hand, q),
+        contacts,
+        joint_torques: by_name(hand, &g.forces.torques),
+        touch_error: TouchError {
+            position: pe,
+            normal: ne,
+        },
+        collision_space_pairs: g.collision_pairs,
+        quality_input: spec,
+        quality,
+        verdict: GoalVerdict {
+            goal: cfg.goal,
+            passed: true,
+            margin: g.forces.margin(),
+            cases: g.forces.cases.clone(),
+        },
+    })
+}

@@ -1,0 +1,419 @@
+//! The hand stages, best first: palm pose, workspace, collision space,
+//! inverse kinematics, clearance and forces, run on the assignments in the
+//! order of the score known before them, in fixed chunks (so the answer is
+//! the same on any number of threads) until enough grasps have passed.
+
+use std::time::Instant;
+
+use nalgebra::{Isometry3, Vector3};
+use rayon::prelude::*;
+
+use super::candidates::Candidate;
+use super::config::PlanConfig;
+use super::error::Result;
+use super::grasp_check::{
+    clearance_fault, collision_space_pairs, forces, in_workspace, load_cases, ForceOutcome,
+    ForceSetting, LoadCase,
+};
+use super::palm_fit::{fit, kabsch, Toucher};
+use super::palm_pamh::{palm_poses, touch_at};
+use super::ranking::ScoreTerms;
+use super::report::{Reason, ReasonCounts, StageReport};
+use super::touch::{joint_term, Configuration};
+use super::tuples::Tuple;
+use super::Gripper;
+use crate::hand::clearance::HandClearance;
+use crate::hand::workspace::Workspace;
+use crate::object::queries::MeshQuery;
+use crate::object::Analysis;
+
+/// Contacts of a tuple given to fingers: `fingers[k]` takes contact `k`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Assignment {
+    /// The tuple (candidate indices).
+    pub tuple: Tuple,
+    /// The finger of each contact.
+    pub fingers: [usize; 3],
+    /// Epsilon L1 of the contacts.
+    pub epsilon: f64,
+    /// The score's terms known so far.
+    pub terms: ScoreTerms,
+}
+
+/// A grasp that passed every stage.
+#[derive(Debug, Clone)]
+pub struct Accepted {
+    /// Its assignment.
+    pub assignment: Assignment,
+    /// Palm pose and joints; touches in the tuple's contact order.
+    pub config: Configuration,
+    /// The force stage's answer.
+    pub forces: ForceOutcome,
+    /// The terms of its score.
+    pub terms: ScoreTerms,
+    /// Pairs of fingers in the collision space.
+    pub collision_pairs: usize,
+}
+
+impl Accepted {
+    /// Its score.
+    pub fn score(&self, w: &super::Weights) -> f64 {
+        self.terms.score(w)
+    }
+
+    /// Its contact points, in the tuple's order.
+    pub fn points(&self, c: &[Candidate]) -> Vec<Vector3<f64>> {
+        self.assignment.tuple.iter().map(|&k| c[k].point).collect()
+    }
+}
+
+/// What the hand stages need.
+pub struct SearchContext<'a> {
+    /// The hand.
+    pub gripper: Gripper<'a>,
+    /// Settings.
+    pub cfg: &'a PlanConfig,
+    /// The object.
+    pub analysis: &'a Analysis,
+    /// The candidates the tuples index.
+    pub candidates: &'a [Candidate],
+    /// Each finger's pads on round links, distal first.
+    pub touch: &'a [Vec<Toucher>],
+    /// Vertices of the object's convex hull.
+    pub hull: &'a [Vector3<f64>],
+    /// The object's mesh for the clearance.
+    pub query: &'a MeshQuery,
+    /// The object frame in the table frame.
+    pub on_table: Isometry3<f64>,
+    /// The hand's workspace.
+    pub workspace: &'a Workspace,
+    /// The hand prepared for clearance.
+    pub clearance: &'a HandClearance,
+    /// The largest digit radius.
+    pub radius: f64,
+}
+
+/// The PAMH's finger of each contact: the pair to fingers 1 and 2 (both
+/// ways), the third to the thumb.
+const PAMH_ORDERS: [[usize; 3]; 2] = [[1, 2, 0], [2, 1, 0]];
+
+/// Largest angle (rad) between a finger's pad normal and its contact's
+/// normal after the best common rotation, for an order of fingers to be
+/// kept (any hand but the PAMH).
+const FACING_ANGLE: f64 = 1.3;
+
+/// The orders of fingers worth trying for tuple `t`.
+pub fn assignments(
+    gripper: Gripper,
+    touch: &[Vec<Toucher>],
+    c: &[Candidate],
+    t: &Tuple,
+    _on_table: &Isometry3<f64>,
+) -> Vec<[usize; 3]> {
+    match gripper {
+        Gripper::Pamh(_) => PAMH_ORDERS.to_vec(),
+        Gripper::Model(hand) => {
+            let q = hand.mid_joints();
+            let Ok(poses) = hand.link_poses(&q) else { return Vec::new() };
+            let mut out = Vec::new();
+            let perms = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+            for p in perms {
+                let m: Vec<Vector3<f64>> = p
+                    .iter()
+                    .map(|&f| poses[touch[f][0].link].rotation * touch[f][0].normal)
+                    .collect();
+                let n: Vec<Vector3<f64>> = t.iter().map(|&k| c[k].normal).collect();
+                let zero = [Vector3::zeros(); 3];
+                let (r, _) = kabsch(&zero, &zero, &m, &n, 1.0);
+                let worst = m
+                    .iter()
+                    .zip(&n)
+                    .map(|(a, b)| (r * a).dot(b).clamp(-1.0, 1.0).acos())
+                    .fold(0.0, f64::max);
+                if worst <= FACING_ANGLE {
+                    out.push(p);
+                }
+            }
+            out
+        }
+    }
+}
+
+/// Counts of one lazy stage.
+#[derive(Debug, Default, Clone)]
+struct Count {
+    input: usize,
+    output: usize,
+    not_tried: usize,
+    reasons: ReasonCounts,
+    seconds: f64,
+}
+
+impl Count {
+    fn merge(&mut self, o: Count) {
+        self.input += o.input;
+        self.output += o.output;
+        self.not_tried += o.not_tried;
+        self.reasons = std::mem::take(&mut self.reasons).merge(o.reasons);
+        self.seconds += o.seconds;
+    }
+}
+
+const PALM: usize = 0;
+const WORKSPACE: usize = 1;
+const CSPACE: usize = 2;
+const IK: usize = 3;
+const CLEAR: usize = 4;
+const FORCES: usize = 5;
+const NAMES: [(&str, &str); 6] = [
+    ("palm pose", "assignments"),
+    ("workspace", "palm poses"),
+    ("collision space", "palm poses"),
+    ("inverse kinematics", "palm poses"),
+    ("clearance", "configurations"),
+    ("forces", "configurations"),
+];
+
+/// Most configurations of one assignment given to the clearance stage.
+const MAX_TRIES: usize = 8;
+/// Assignments per chunk.
+const CHUNK: usize = 16;
+
+/// Runs the hand stages on `assignments` best first.
+pub fn search(ctx: &SearchContext, assignments: &[Assignment]) -> Result<(Vec<Accepted>, Vec<StageReport>)> {
+    let cfg = ctx.cfg;
+    let cases = load_cases(cfg.goal, ctx.analysis.mass, &cfg.task_wrenches, cfg.disturbance);
+    let target = if cfg.oversample == 0 {
+        usize::MAX
+    } else {
+        cfg.top.saturating_mul(cfg.oversample)
+    };
+    let mut counts: Vec<Count> = vec![Count::default(); 6];
+    let mut accepted = Vec::new();
+    let mut next = 0;
+    while next < assignments.len() && accepted.len() < target {
+        let end = (next + CHUNK).min(assignments.len());
+        let outs: Vec<Result<(Vec<Count>, Option<Accepted>)>> = assignments[next..end]
+            .par_iter()
+            .map(|a| try_assignment(ctx, &cases, a))
+            .collect();
+        for o in outs {
+            let (c, acc) = o?;
+            for (k, ck) in c.into_iter().enumerate() {
+                counts[k].merge(ck);
+            }
+            accepted.extend(acc);
+        }
+        next = end;
+    }
+    counts[PALM].not_tried += assignments.len() - next;
+    let reports = counts
+        .into_iter()
+        .enumerate()
+        .map(|(k, c)| {
+            let mut reasons: Vec<Reason> = c
+                .reasons
+                .0
+                .into_iter()
+                .map(|(reason, count)| Reason { reason, count })
+                .collect();
+            reasons.sort_by(|a, b| b.count.cmp(&a.count).then(a.reason.cmp(&b.reason)));
+            reasons.truncate(8);
+            StageReport {
+                name: NAMES[k].0,
+                unit: NAMES[k].1,
+                input: c.input,
+                output: c.output,
+                not_tried: c.not_tried,
+                seconds: c.seconds,
+                reasons,
+                note: (k == PALM).then(|| {
+                    "the hand stages run best first; their seconds are summed over threads".to_string()
+                }),
+            }
+        })
+        .collect();
+    Ok((accepted, reports))
+}
+
+fn timed<T>(count: &mut Count, f: impl FnOnce() -> T) -> T {
+    let t = Instant::now();
+    let out = f();
+    count.seconds += t.elapsed().as_secs_f64();
+    out
+}
+
+/// The hand stages on one assignment: the first configuration that passes
+/// them all, with the counts.
+fn try_assignment(
+    ctx: &SearchContext,
+    cases: &[LoadCase],
+    asg: &Assignment,
+) -> Result<(Vec<Count>, Option<Accepted>)> {
+    let mut n: Vec<Count> = vec![Count::default(); 6];
+    let c = ctx.candidates;
+    let pts: [Vector3<f64>; 3] = std::array::from_fn(|k| c[asg.tuple[k]].point);
+    let nrm: [Vector3<f64>; 3] = std::array::from_fn(|k| c[asg.tuple[k]].normal);
+    // Palm pose.
+    n[PALM].input = 1;
+    let poses: Vec<(Isometry3<f64>, Option<Configuration>)> = timed(&mut n[PALM], || match ctx.gripper {
+        Gripper::Pamh(pamh) => {
+            // Finger 1, finger 2, thumb.
+            let by_finger = [1usize, 2, 0].map(|f| asg.fingers.iter().position(|&x| x == f).unwrap_or(0));
+            let fp = by_finger.map(|k| pts[k]);
+            let fnrm = by_finger.map(|k| nrm[k]);
+            palm_poses(pamh, &fp, &fnrm, ctx.radius, ctx.hull)
+                .into_iter()
+                .filter(|p| (ctx.on_table * p).translation.vector.z > 0.0)
+                .map(|p| (p, None))
+                .collect()
+        }
+        Gripper::Model(hand) => {
+            let mut out = Vec::new();
+            for set in 0..2 {
+                let tl: Vec<&Toucher> = asg
+                    .fingers
+                    .iter()
+                    .map(|&f| ctx.touch[f].get(set).unwrap_or(&ctx.touch[f][0]))
+                    .collect();
+                if let Some(conf) = fit(hand, &tl, &pts, &nrm) {
+                    if (ctx.on_table * conf.palm).translation.vector.z > 0.0 {
+                        out.push((conf.palm, Some(conf)));
+                        break;
+                    }
+                }
+            }
+            out
+        }
+    });
+    if poses.is_empty() {
+        n[PALM].reasons.add("no palm pose above the table touches every contact");
+        return Ok((n, None));
+    }
+    n[PALM].output = 1;
+    // Workspace and collision space.
+    let feet: Vec<(usize, Vector3<f64>)> = (0..3)
+        .map(|k| (asg.fingers[k], pts[k] - nrm[k] * ctx.radius))
+        .collect();
+    n[WORKSPACE].input = poses.len();
+    let poses: Vec<_> = timed(&mut n[WORKSPACE], || {
+        poses
+            .into_iter()
+            .filter(|(p, _)| in_workspace(ctx.workspace, p, &feet))
+            .collect()
+    });
+    n[WORKSPACE].output = poses.len();
+    let rejected = n[WORKSPACE].input - poses.len();
+    for _ in 0..rejected {
+        n[WORKSPACE].reasons.add("a contact outside its finger's workspace (eqs. 5-7)");
+    }
+    n[CSPACE].input = poses.len();
+    let pairs: Vec<usize> = timed(&mut n[CSPACE], || {
+        poses
+            .iter()
+            .map(|(p, _)| collision_space_pairs(ctx.workspace, p, &feet))
+            .collect()
+    });
+    n[CSPACE].output = poses.len();
+    // Inverse kinematics.
+    n[IK].input = poses.len();
+    let mut configs: Vec<(Configuration, usize)> = Vec::new();
+    let ik_start = Instant::now();
+    for ((palm, conf), cs) in poses.into_iter().zip(pairs) {
+        let found = match (ctx.gripper, conf) {
+            (Gripper::Pamh(pamh), _) => {
+                let by_finger = [1usize, 2, 0].map(|f| asg.fingers.iter().position(|&x| x == f).unwrap_or(0));
+                let fp = by_finger.map(|k| pts[k]);
+                let fnrm = by_finger.map(|k| nrm[k]);
+                let mut list = touch_at(pamh, &palm, &fp, &fnrm)?;
+                // Touches back into the tuple's order.
+                for cf in &mut list {
+                    let mut t = cf.touches.clone();
+                    for (slot, &k) in by_finger.iter().enumerate() {
+                        t[k] = cf.touches[slot].clone();
+                    }
+                    cf.touches = t;
+                }
+                list
+            }
+            (Gripper::Model(_), Some(cf)) if cf.normal_error <= GENERIC_NORMAL_TOLERANCE => vec![cf],
+            _ => Vec::new(),
+        };
+        if found.is_empty() {
+            n[IK].reasons.add("a finger cannot touch its contact with its surface");
+        } else {
+            n[IK].output += 1;
+        }
+        configs.extend(found.into_iter().map(|f| (f, cs)));
+    }
+    n[IK].seconds += ik_start.elapsed().as_secs_f64();
+    let limits = ctx.gripper.model().limits();
+    let mut scored: Vec<(f64, Configuration, usize)> = configs
+        .into_iter()
+        .map(|(cf, cs)| (joint_term(&limits, &cf.joints), cf, cs))
+        .collect();
+    scored.sort_by(|a, b| b.0.total_cmp(&a.0));
+    // Clearance and forces, best joints first.
+    let hand = ctx.gripper.model();
+    let contacts: Vec<(Vector3<f64>, Vector3<f64>)> = (0..3).map(|k| (pts[k], nrm[k])).collect();
+    let torque_limits = hand.drive_torque_limits();
+    let setting = ForceSetting {
+        hand,
+        contacts: &contacts,
+        mu: ctx.cfg.mu,
+        model: ctx.cfg.model,
+        com: ctx.analysis.center_of_mass,
+        on_table: ctx.on_table,
+        cases,
+        min_normal: ctx.cfg.min_normal_force,
+        max_normal: ctx.cfg.max_normal_force,
+        torque_limits: &torque_limits,
+    };
+    let total = scored.len();
+    for (tried, (jt, cf, cs)) in scored.into_iter().enumerate() {
+        if tried >= MAX_TRIES {
+            n[CLEAR].not_tried += total - tried;
+            break;
+        }
+        n[CLEAR].input += 1;
+        let fault = timed(&mut n[CLEAR], || {
+            clearance_fault(ctx.clearance, &cf, ctx.query, &ctx.on_table, ctx.cfg.penetration_tolerance)
+        })?;
+        if let Some(r) = fault {
+            n[CLEAR].reasons.add(r);
+            continue;
+        }
+        n[CLEAR].output += 1;
+        n[FORCES].input += 1;
+        let f = timed(&mut n[FORCES], || forces(&setting, &cf))?;
+        match f {
+            Err(r) => n[FORCES].reasons.add(&r),
+            Ok(outcome) => {
+                n[FORCES].output += 1;
+                let span = 0.5 * (ctx.cfg.max_normal_force - ctx.cfg.min_normal_force);
+                let terms = ScoreTerms {
+                    joints: jt,
+                    force_margin: (outcome.margin() / span).clamp(0.0, 1.0),
+                    ..asg.terms
+                };
+                n[CLEAR].not_tried += total - tried - 1;
+                return Ok((
+                    n,
+                    Some(Accepted {
+                        assignment: *asg,
+                        config: cf,
+                        forces: outcome,
+                        terms,
+                        collision_pairs: cs,
+                    }),
+                ));
+            }
+        }
+    }
+    Ok((n, None))
+}
+
+/// Normal tolerance of the optimiser's touches (rad): a round link's side
+/// turns freely about its axis; only a cylinder's tilt along its axis
+/// counts, and up to 20 degrees of it is taken up by the pad's compliance.
+pub const GENERIC_NORMAL_TOLERANCE: f64 = 0.35;
