@@ -148,3 +148,34 @@ fn a_mesh_too_large_to_grasp_warns_on_stderr_and_in_json() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["warnings"].as_array().unwrap().len(), 0);
 }
+
+#[test]
+fn a_builtin_is_analysed_at_its_own_density_unless_one_is_given() {
+    // The vase's effective density is a 3 mm stoneware wall (2300 kg/m^3)
+    // over its outer surface, spread over the volume it encloses.
+    let (code, out, err) = run(&["builtin:vase", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (vol, area) = (
+        v["volume"].as_f64().unwrap(),
+        v["surface_area"].as_f64().unwrap(),
+    );
+    let rho = v["density"].as_f64().unwrap();
+    assert!(
+        (rho - 2300.0 * 0.003 * area / vol).abs() < 0.02 * rho,
+        "{rho}"
+    );
+    assert!((v["mass"].as_f64().unwrap() - rho * vol).abs() < 1e-12);
+    assert!(v["mass"].as_f64().unwrap() < 1.36 / 2.0);
+    let (code, out, _) = run(&["builtin:vase", "--json", "--density", "1000"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["density"].as_f64().unwrap(), 1000.0);
+    // A stoneware mug; other built-ins and files at water density.
+    let (_, out, _) = run(&["builtin:mug", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["density"].as_f64().unwrap(), 2300.0);
+    let (_, out, _) = run(&["builtin:torus", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["density"].as_f64().unwrap(), 1000.0);
+}

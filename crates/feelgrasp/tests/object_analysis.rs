@@ -121,9 +121,9 @@ fn torus_centre_of_gravity_is_in_its_hole() {
     assert_eq!(a.shape_class.class, ShapeClass::Flat);
     let h = &a.holes[0];
     assert!((h.centre - a.center_of_mass).norm() < 0.002);
-    // Free diameter 2(R - r) = 0.07 m.
+    // Free diameter 2(R - r) = 2(0.04 - 0.012) = 0.056 m.
     assert!(
-        (h.free_diameter - 0.07).abs() < 0.004,
+        (h.free_diameter - 0.056).abs() < 0.004,
         "{}",
         h.free_diameter
     );

@@ -104,7 +104,9 @@ fn mug_has_genus_one() {
     assert_eq!(t.components, 1);
     assert_eq!(t.genus, Some(1));
     // Volume: cup (outer cylinder minus cavity) plus about half a torus tube.
-    let cup = PI * 0.04f64.powi(2) * 0.1 - PI * 0.035f64.powi(2) * 0.094;
+    // Outer radius 0.035 m, height 0.09 m; cavity radius 0.03 m above a
+    // 6 mm base.
+    let cup = PI * 0.035f64.powi(2) * 0.09 - PI * 0.03f64.powi(2) * 0.084;
     let v = mass::signed_volume(&mug);
     assert!(v > cup * 0.9 && v < cup * 1.6, "{v} vs cup {cup}");
 }

@@ -153,14 +153,14 @@ fn a_vase_stands_upright_or_lies_on_its_side() {
     assert!(side.equivalent_facets >= 48, "{side:?}");
     assert_eq!(upright.equivalent_facets, 1);
     // Upright gets at least the base's own solid angle: the base is a
-    // 48-gon inside a 45 mm circle and around the circle of its apothem,
+    // 48-gon inside a 29 mm circle and around the circle of its apothem,
     // seen from the centre of mass's height. Lying down is more likely for
     // a body taller than wide.
     let h = upright.com_height;
     let disc = |r: f64| 2.0 * PI * (1.0 - h / (h * h + r * r).sqrt()) / (4.0 * PI);
-    let apothem = 0.045 * (PI / 48.0).cos();
+    let apothem = 0.029 * (PI / 48.0).cos();
     assert!(upright.solid_angle > 4.0 * PI * disc(apothem));
-    assert!(upright.solid_angle < 4.0 * PI * disc(0.045));
+    assert!(upright.solid_angle < 4.0 * PI * disc(0.029));
     assert!(upright.probability >= upright.solid_angle / (4.0 * PI) - 1e-12);
     assert!(side.probability > upright.probability);
     assert!(p.len() <= 4, "{p:?}");

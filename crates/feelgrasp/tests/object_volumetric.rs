@@ -107,13 +107,17 @@ fn mug_handle_hole_is_found_and_cavity_is_not_a_hole() {
     let holes = skeleton::merge_holes(cand, Some(1));
     assert_eq!(holes.len(), 1, "{holes:?}");
     let h = &holes[0];
-    let want = Vector3::new(0.052, 0.0, 0.05);
-    assert!((h.centre - want).norm() < 0.012, "{:?}", h.centre);
+    // The cup's outer radius is 0.035 m, its height 0.09 m; the handle is a
+    // half torus of radius Rh = 0.025 m and tube rh = 0.006 m centred on
+    // the wall at half height. The hole runs from the wall (x = 0.035) to
+    // the handle's inner side (x = 0.035 + Rh - rh = 0.054).
+    let want = Vector3::new((0.035 + 0.054) / 2.0, 0.0, 0.09 / 2.0);
+    assert!((h.centre - want).norm() < 0.01, "{:?}", h.centre);
     assert!(h.axis.y.abs() > 0.95, "{:?}", h.axis);
-    // The hole is a half disc of radius Rh - rh = 0.024 m between the wall
-    // and the handle: the largest disc through it has diameter 0.024 m.
+    // The hole is a half disc of radius Rh - rh = 0.019 m between the wall
+    // and the handle: the largest disc through it has diameter 0.019 m.
     assert!(
-        (h.free_diameter - 0.024).abs() < 0.003,
+        (h.free_diameter - 0.019).abs() < 0.003,
         "{}",
         h.free_diameter
     );
@@ -126,9 +130,14 @@ fn vase_has_a_neck_near_its_narrowest_height() {
     let necks = g.necks(0.6);
     assert_eq!(necks.len(), 1, "{necks:?}");
     let c = mass::mass_properties(&v, 1.0).unwrap().center_of_mass;
+    // The profile's narrowest knot: radius 0.014 m at z = 0.122 m (levels
+    // 0.16/64 m apart).
     let z = c.z + necks[0].t;
-    assert!((z - 0.19).abs() < 0.015, "{z}");
-    assert!((necks[0].aperture - 0.044).abs() < 0.004);
+    assert!((z - 0.122).abs() < 0.01, "{z}");
+    assert!((necks[0].aperture - 0.028).abs() < 0.002, "{:?}", necks[0]);
+    // Less than half the body (0.076 m across at its widest knot), and so
+    // well within the 0.09 m a pinch of the PAMH spans.
+    assert!(necks[0].aperture < 0.5 * 0.076);
 }
 
 #[test]

@@ -23,9 +23,9 @@ pub struct AnalyzeArgs {
     /// Extra scale factor applied after the unit conversion.
     #[arg(long, default_value_t = 1.0)]
     pub scale: f64,
-    /// Uniform density in kg/m^3.
-    #[arg(long, default_value_t = object::mass::DEFAULT_DENSITY)]
-    pub density: f64,
+    /// Uniform density in kg/m^3 [default: the built-in's own, else 1000].
+    #[arg(long)]
+    pub density: Option<f64>,
     /// Least distance between contact sites on one patch, in metres.
     #[arg(long, default_value_t = 0.02)]
     pub site_spacing: f64,
@@ -58,8 +58,12 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
         scale: args.scale,
     };
     let mesh = object::load(&args.mesh, &load).map_err(bad)?;
+    let density = match args.density {
+        Some(d) => d,
+        None => object::builtins::default_density(&args.mesh).map_err(bad)?,
+    };
     let mut opts = AnalyzeOptions {
-        density: args.density,
+        density,
         seed: args.seed,
         ..Default::default()
     };
