@@ -59,6 +59,18 @@ pub enum HandError {
         /// What is wrong.
         error: Box<HandError>,
     },
+    /// An index (of a finger, digit, link, ...) outside the valid range.
+    #[error("{kind} index {index} is out of range: valid {kind} indices are {start}..{end}")]
+    IndexOutOfRange {
+        /// "finger", "digit", "link", ...
+        kind: &'static str,
+        /// The index given.
+        index: usize,
+        /// First valid index.
+        start: usize,
+        /// One past the last valid index.
+        end: usize,
+    },
     /// A bad argument (resolution, tolerance, target) other than the above.
     #[error("bad argument: {0}")]
     BadArgument(String),
@@ -69,6 +81,24 @@ pub enum HandError {
 
 /// Results of the hand module.
 pub type Result<T> = std::result::Result<T, HandError>;
+
+/// `Ok(())` when `index` lies in `range`, else [`HandError::IndexOutOfRange`].
+pub(crate) fn check_index(
+    kind: &'static str,
+    index: usize,
+    range: std::ops::Range<usize>,
+) -> Result<()> {
+    if range.contains(&index) {
+        Ok(())
+    } else {
+        Err(HandError::IndexOutOfRange {
+            kind,
+            index,
+            start: range.start,
+            end: range.end,
+        })
+    }
+}
 
 impl HandError {
     /// This error, as one found in the file `path`. A side-file error keeps

@@ -572,7 +572,17 @@ impl HandModel {
 
     /// Independent joint indices (into the joint vector) that move `link`,
     /// from the root outward.
+    ///
+    /// # Panics
+    /// When `link` is not a link (see [`HandModel::try_chain_dofs`]).
     pub fn chain_dofs(&self, link: usize) -> Vec<usize> {
+        self.try_chain_dofs(link).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`HandModel::chain_dofs`], with [`HandError::IndexOutOfRange`] for
+    /// a link index past the links.
+    pub fn try_chain_dofs(&self, link: usize) -> Result<Vec<usize>> {
+        super::error::check_index("link", link, 0..self.links.len())?;
         let mut out = Vec::new();
         let mut cur = link;
         while let Some(k) = self.parent_joint.get(cur).copied().flatten() {
@@ -587,7 +597,7 @@ impl HandModel {
             cur = self.joints[k].parent;
         }
         out.reverse();
-        out
+        Ok(out)
     }
 
     /// The joint vector with every joint at the middle of its range.

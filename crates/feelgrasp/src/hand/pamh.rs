@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::actuation::Actuator;
 use super::dh::{a_matrix, rot_z};
-use super::error::{HandError, Result};
+use super::error::{check_index, HandError, Result};
 use super::model::{Finger, HandModel, Joint, JointKind, Link, Pad, Shape, Taxel};
 
 /// The built-in parameter file.
@@ -140,14 +140,31 @@ impl PamhParams {
     }
 }
 
+/// The PAMH's fingers: 0 the thumb, 1 and 2.
+pub const FINGERS: std::ops::Range<usize> = 0..3;
+
+/// The digits `j` of a finger that have a joint angle and a taxel pad
+/// (digit 1 is fixed to the palm).
+pub const MOVING_DIGITS: std::ops::Range<usize> = 2..4;
+
 /// Which joints of the joint vector belong to finger `i`: the thumb has
 /// (psi, theta2, theta3) at 0..3, finger 1 (theta2, theta3) at 3..5, finger 2 at 5..7.
+///
+/// # Panics
+/// When `i` is not a finger (see [`try_finger_joint_range`]).
 pub fn finger_joint_range(i: usize) -> std::ops::Range<usize> {
-    match i {
+    try_finger_joint_range(i).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// [`finger_joint_range`], with [`HandError::IndexOutOfRange`] for a
+/// finger index outside [`FINGERS`].
+pub fn try_finger_joint_range(i: usize) -> Result<std::ops::Range<usize>> {
+    check_index("finger", i, FINGERS)?;
+    Ok(match i {
         0 => 0..3,
         1 => 3..5,
         _ => 5..7,
-    }
+    })
 }
 
 /// The PAMH: its parameters and the hand model built from them.
@@ -383,44 +400,85 @@ impl Pamh {
 
     /// `A_{i,0}`: the identity for fingers 1 and 2, the thumb's palm rotation
     /// `Rot_z(psi)` for the thumb (eq. (13) and the text after it).
+    ///
+    /// # Panics
+    /// When `i` is not a finger (see [`Pamh::try_a0`]).
     pub fn a0(&self, i: usize, psi: f64) -> Isometry3<f64> {
-        if i == 0 {
+        self.try_a0(i, psi).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`Pamh::a0`], with [`HandError::IndexOutOfRange`] for a finger
+    /// index outside [`FINGERS`].
+    pub fn try_a0(&self, i: usize, psi: f64) -> Result<Isometry3<f64>> {
+        check_index("finger", i, FINGERS)?;
+        Ok(if i == 0 {
             rot_z(psi)
         } else {
             Isometry3::identity()
-        }
+        })
     }
 
     /// `A_{i,1}` (eq. (10)): the constant frame at the distal end of the
     /// fixed digit 1, `z` along joint 2's axis, `x` along the digit.
+    ///
+    /// # Panics
+    /// When `i` is not a finger (see [`Pamh::try_a1`]).
     pub fn a1(&self, i: usize) -> Isometry3<f64> {
-        self.a1[i.min(2)]
+        self.try_a1(i).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`Pamh::a1`], with [`HandError::IndexOutOfRange`] for a finger
+    /// index outside [`FINGERS`].
+    pub fn try_a1(&self, i: usize) -> Result<Isometry3<f64>> {
+        check_index("finger", i, FINGERS)?;
+        Ok(self.a1[i])
     }
 
     /// `A_{i,j}` for `j` = 2, 3 (eqs. (11), (12)): `A(theta, 0, L_j, 0)`.
+    ///
+    /// # Panics
+    /// When `j` is not 2 or 3 (see [`Pamh::try_a_j`]).
     pub fn a_j(&self, j: usize, theta: f64) -> Isometry3<f64> {
-        let len = self.params.digit_lengths[(j.clamp(2, 3)) - 1];
-        a_matrix(theta, 0.0, len, 0.0)
+        self.try_a_j(j, theta).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`Pamh::a_j`], with [`HandError::IndexOutOfRange`] for a digit
+    /// outside [`MOVING_DIGITS`].
+    pub fn try_a_j(&self, j: usize, theta: f64) -> Result<Isometry3<f64>> {
+        check_index("digit", j, MOVING_DIGITS)?;
+        let len = self.params.digit_lengths[j - 1];
+        Ok(a_matrix(theta, 0.0, len, 0.0))
     }
 
     /// The joint angles of finger `i`: (psi, theta2, theta3), psi = 0 for
-    /// fingers 1, 2; `q` must have 7 values.
+    /// fingers 1, 2; `q` must have 7 values and `i` be a finger.
     pub(crate) fn finger_angles(q: &[f64], i: usize) -> [f64; 3] {
-        match i {
-            0 => [q[0], q[1], q[2]],
-            1 => [0.0, q[3], q[4]],
-            _ => [0.0, q[5], q[6]],
+        let k = finger_joint_range(i).start;
+        if i == 0 {
+            [q[0], q[1], q[2]]
+        } else {
+            [0.0, q[k], q[k + 1]]
         }
     }
 
     /// The frames `Pamh_{i,j}` (j = 0..3) of finger `i` in the palm frame by
     /// the products of eq. (13), from the finger's own angles.
+    ///
+    /// # Panics
+    /// When `i` is not a finger (see [`Pamh::try_finger_frames`]).
     pub fn finger_frames(&self, i: usize, angles: [f64; 3]) -> [Isometry3<f64>; 4] {
-        let f0 = self.a0(i, angles[0]);
-        let f1 = f0 * self.a1(i);
-        let f2 = f1 * self.a_j(2, angles[1]);
-        let f3 = f2 * self.a_j(3, angles[2]);
-        [f0, f1, f2, f3]
+        self.try_finger_frames(i, angles)
+            .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`Pamh::finger_frames`], with [`HandError::IndexOutOfRange`] for a
+    /// finger index outside [`FINGERS`].
+    pub fn try_finger_frames(&self, i: usize, angles: [f64; 3]) -> Result<[Isometry3<f64>; 4]> {
+        let f0 = self.try_a0(i, angles[0])?;
+        let f1 = f0 * self.try_a1(i)?;
+        let f2 = f1 * self.try_a_j(2, angles[1])?;
+        let f3 = f2 * self.try_a_j(3, angles[2])?;
+        Ok([f0, f1, f2, f3])
     }
 
     /// All frames `Pamh_{i,j}` for a (checked) joint vector.
@@ -434,10 +492,20 @@ impl Pamh {
     /// The taxel matrix `S^{i,j}` of eq. (14): the taxel centres of digit `j`
     /// (pads of j = 2, 3 and, for `tip`, the fingertip array) in the paper's
     /// frame `Pamh_{i,j}` (at the digit's distal end).
+    ///
+    /// # Panics
+    /// When `j` is not 2 or 3 (see [`Pamh::try_s_matrix`]).
     pub fn s_matrix(&self, j: usize, tip: bool) -> Vec<Vector3<f64>> {
+        self.try_s_matrix(j, tip).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`Pamh::s_matrix`], with [`HandError::IndexOutOfRange`] for a digit
+    /// outside [`MOVING_DIGITS`].
+    pub fn try_s_matrix(&self, j: usize, tip: bool) -> Result<Vec<Vector3<f64>>> {
+        check_index("digit", j, MOVING_DIGITS)?;
         let p = &self.params;
         let t = p.half_thickness;
-        let len = p.digit_lengths[j.clamp(2, 3) - 1];
+        let len = p.digit_lengths[j - 1];
         let mut out = Vec::new();
         if tip {
             for c in 0..3 {
@@ -458,7 +526,7 @@ impl Pamh {
                 }
             }
         }
-        out
+        Ok(out)
     }
 
     /// The 63 taxel centres in the palm frame by eq. (15),
@@ -487,8 +555,18 @@ impl Pamh {
     }
 
     /// Unit outward normal of the fingertip of finger `i`.
+    ///
+    /// # Panics
+    /// When `i` is not a finger (see [`Pamh::try_tip_normal`]).
     pub fn tip_normal(&self, i: usize, angles: [f64; 3]) -> Unit<Vector3<f64>> {
-        let f = self.finger_frames(i, angles)[3];
-        Unit::new_normalize(f.rotation * Vector3::x())
+        self.try_tip_normal(i, angles)
+            .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`Pamh::tip_normal`], with [`HandError::IndexOutOfRange`] for a
+    /// finger index outside [`FINGERS`].
+    pub fn try_tip_normal(&self, i: usize, angles: [f64; 3]) -> Result<Unit<Vector3<f64>>> {
+        let f = self.try_finger_frames(i, angles)?[3];
+        Ok(Unit::new_normalize(f.rotation * Vector3::x()))
     }
 }
