@@ -7,7 +7,7 @@ use serde_json::json;
 
 use crate::exit::bad_input;
 
-use super::hand::{joint_vector, lib, load, parse_vec3, print, HandChoice};
+use super::hand_input::{joint_vector, lib, load, parse_vec3, print, HandChoice};
 
 pub(super) fn forces_cmd(
     c: &HandChoice,

@@ -15,7 +15,7 @@ use serde_json::{json, Value};
 
 use crate::exit::bad_input;
 
-use super::hand::{lib, load, parse_length, parse_vec3, print, v3, HandChoice};
+use super::hand_input::{lib, load, parse_length, parse_vec3, print, v3, HandChoice};
 
 /// What `hand ik` was asked.
 pub(super) struct IkArgs<'a> {
@@ -289,7 +289,7 @@ fn surface_ik(c: &HandChoice, a: &IkArgs) -> anyhow::Result<()> {
             let uv = if uv == "any" {
                 vec![f64::NAN, f64::NAN]
             } else {
-                let uv = super::hand::parse_list(uv, "--pad")?;
+                let uv = super::hand_input::parse_list(uv, "--pad")?;
                 if uv.len() != 2 || uv.iter().any(|x| !(x.is_finite() && x.abs() <= 1.0)) {
                     return Err(bad_input("--pad needs u,v, each in [-1, 1], or any"));
                 }

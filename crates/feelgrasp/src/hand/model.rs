@@ -6,7 +6,7 @@
 use nalgebra::{Isometry3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::actuation::Actuator;
+use super::drive::actuator::Actuator;
 use super::error::{HandError, Result};
 
 /// How a joint moves its child link.

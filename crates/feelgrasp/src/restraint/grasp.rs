@@ -4,7 +4,7 @@
 use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
-use crate::restraint::closure::cone_edges;
+use crate::restraint::cone::cone_edges;
 use crate::restraint::contact::{Contact, ContactModel};
 use crate::restraint::error::GraspError;
 use crate::restraint::screw::Screw;

@@ -8,6 +8,7 @@
 //!
 //! - [`screw`]: twists, wrenches, line screws and the reciprocal product;
 //! - [`contact`]: contacts and contact models (frictionless, hard, soft);
+//! - [`cone`]: friction cones, the tangent basis and the linearised edges;
 //! - [`grasp`]: a grasp (contacts, friction cones, centre and torque scale)
 //!   and its primitive wrenches;
 //! - [`closure`]: contrary pairs, eq. (4), compatible twists, form closure,
@@ -21,6 +22,7 @@
 
 pub mod analysis;
 pub mod closure;
+pub mod cone;
 pub mod contact;
 pub mod error;
 pub mod examples;

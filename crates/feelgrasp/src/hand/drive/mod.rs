@@ -2,4 +2,5 @@
 //! whether the hand can exert the contact forces a grasp needs.
 
 pub mod actuation;
+pub mod actuator;
 pub mod force_feasibility;

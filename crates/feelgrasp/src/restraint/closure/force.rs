@@ -8,44 +8,15 @@
 
 use clarabel::solver::SupportedConeT;
 use nalgebra::{DMatrix, DVector, Vector6};
-use serde::Serialize;
 
-use super::form::closure_of;
 use super::lp::{ConeProgram, MARGIN_TOL};
-use super::{tangent_basis, Verdict};
+use super::spanning::{closure_of, full_rank};
+use super::Verdict;
+use crate::restraint::cone::tangent_basis;
 use crate::restraint::contact::ContactModel;
 use crate::restraint::grasp::Grasp;
-use crate::restraint::linalg::rank;
 
-/// The answer of a closure test.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct ClosureTest {
-    /// Rank of the wrench matrix the verdict used.
-    pub rank: usize,
-    /// Closed, not closed, or unknown (solver did not finish).
-    pub verdict: Verdict,
-    /// The LP's or SOCP's optimal margin (0 when refuted).
-    pub margin: f64,
-}
-
-/// The rank test every closure test opens with: the rank when it is 6, else
-/// the answer — unknown when the rank cannot be computed (non-finite wrenches
-/// or a decomposition that did not converge), not closed below rank 6.
-pub(crate) fn full_rank(m: &DMatrix<f64>) -> Result<usize, ClosureTest> {
-    match rank(m) {
-        Err(_) => Err(ClosureTest {
-            rank: 0,
-            verdict: Verdict::Unknown,
-            margin: f64::NAN,
-        }),
-        Ok(r) if r < 6 => Err(ClosureTest {
-            rank: r,
-            verdict: Verdict::No,
-            margin: 0.0,
-        }),
-        Ok(r) => Ok(r),
-    }
-}
+pub use super::spanning::ClosureTest;
 
 /// Force closure with linearised friction cones: the primitive wrenches
 /// (cone edges, with torsion for soft fingers, or the normals when

@@ -1,10 +1,8 @@
 //! First-order form closure of frictionless contacts.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
-use super::force::{full_rank, ClosureTest};
-use super::lp::strictly_positive_combination;
-use super::Verdict;
+use super::spanning::{closure_of, ClosureTest};
 use crate::restraint::grasp::Grasp;
 
 /// First-order form closure: the contacts' line screws positively span all
@@ -21,27 +19,4 @@ pub fn form_closure(grasp: &Grasp) -> ClosureTest {
         .map(|c| DVector::from_column_slice(grasp.wrench_of(&c.point, &c.normal).as_slice()))
         .collect();
     closure_of(&screws)
-}
-
-/// Rank and strictly-positive-combination test of a set of 6-vectors;
-/// unknown when the rank cannot be computed.
-pub(crate) fn closure_of(vectors: &[DVector<f64>]) -> ClosureTest {
-    if vectors.is_empty() {
-        return ClosureTest {
-            rank: 0,
-            verdict: Verdict::No,
-            margin: 0.0,
-        };
-    }
-    let m = DMatrix::from_columns(vectors);
-    let r = match full_rank(&m) {
-        Ok(r) => r,
-        Err(answer) => return answer,
-    };
-    let pc = strictly_positive_combination(vectors);
-    ClosureTest {
-        rank: r,
-        verdict: pc.verdict,
-        margin: pc.margin,
-    }
 }

@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::lp::{ConeProgram, MARGIN_TOL};
-use super::tangent_basis;
+use crate::restraint::cone::tangent_basis;
 use crate::restraint::contact::{Contact, ContactModel};
 
 /// One contact of the grasp-force problem.

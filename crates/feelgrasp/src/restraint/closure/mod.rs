@@ -9,16 +9,18 @@
 //! - [`form`]: first-order form closure of frictionless contacts.
 //! - [`force`]: force closure with linearised cones (an LP) and the exact
 //!   second-order cones (an SOCP).
-//! - [`friction`]: the tangent basis and the linearised cone.
+//! - [`friction`]: the tangent basis and the linearised cone (the module
+//!   [`crate::restraint::cone`], here under its old name).
 //! - [`three_contact`]: force closure of three hard fingers, decided in the
 //!   plane of the contacts (fast, and says why a grasp fails).
 
 pub mod force;
 pub mod form;
-pub mod friction;
+pub use crate::restraint::cone as friction;
 pub mod grasp_forces;
 mod lp;
 pub mod reciprocal;
+mod spanning;
 pub mod three_contact;
 pub mod twist_cone;
 

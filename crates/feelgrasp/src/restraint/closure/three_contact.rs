@@ -41,7 +41,7 @@
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
-use super::friction::tangent_basis;
+use crate::restraint::cone::{cone_edges, tangent_basis};
 use crate::restraint::contact::Contact;
 
 type V2 = Vector2<f64>;
@@ -485,7 +485,7 @@ pub fn confirms_internal_forces(contacts: &[Contact], forces: &[V3; 3], edges: u
         return false;
     }
     contacts.iter().zip(forces).all(|(c, f)| {
-        let e = super::friction::cone_edges(&c.normal, c.mu, edges);
+        let e = cone_edges(&c.normal, c.mu, edges);
         (0..edges).all(|k| {
             let side = e[k].cross(&e[(k + 1) % edges]);
             side.dot(f) > CONFIRM_TOL * scale * side.norm()

@@ -1,4 +1,6 @@
-//! Friction cones: the tangent basis and the linearised cone's edges.
+//! Friction cones: the tangent basis and the linearised cone's edges, used
+//! by a grasp's primitive wrenches ([`super::grasp`]) and by the closure
+//! tests ([`super::closure`]); also at `closure::friction`.
 //!
 //! Convention (DESIGN.md): the cone with `m` edges has
 //! `f_k = n + mu (cos a_k t1 + sin a_k t2)`, `a_k = 2 pi k / m`, normal
