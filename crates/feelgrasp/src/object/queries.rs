@@ -2,6 +2,13 @@
 //! distance (inside from the mesh's pseudo-normals, Bærentzen and Aanæs,
 //! IEEE TVCG 11(3), 2005), ray casting, and seeded uniform sampling of the
 //! surface.
+//!
+//! Normals here are **outward**: a [`RayHit`] and a [`SurfaceSample`] carry
+//! their face's outward unit normal (pointing away from the material, as
+//! the counter-clockwise winding gives it), whereas a contact site
+//! ([`super::sites::ContactSite`]) carries the **inward** one, the direction
+//! a finger pushes (DESIGN.md). [`RayHit::inward_normal`] and
+//! [`SurfaceSample::inward_normal`] give the inward one.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -35,28 +42,48 @@ pub struct ClosestPoint {
     pub face: usize,
 }
 
-/// Where a ray meets the surface.
+/// Where a ray meets the surface. Its `normal` is **outward**; a contact
+/// there pushes along [`RayHit::inward_normal`].
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
 pub struct RayHit {
     /// Ray parameter (distance for a unit direction).
     pub t: f64,
     /// The hit point (m).
     pub point: Vector3<f64>,
-    /// The face's outward unit normal.
+    /// The face's **outward** unit normal (away from the material; the
+    /// opposite of a contact site's normal).
     pub normal: Vector3<f64>,
     /// The face hit.
     pub face: usize,
 }
 
-/// A point on the surface with its outward normal.
+impl RayHit {
+    /// The **inward** unit normal at the hit, `-normal`: the direction a
+    /// finger touching there pushes, as a contact site carries it.
+    pub fn inward_normal(&self) -> Vector3<f64> {
+        -self.normal
+    }
+}
+
+/// A point on the surface with its **outward** normal; a contact there
+/// pushes along [`SurfaceSample::inward_normal`].
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
 pub struct SurfaceSample {
     /// The point (m).
     pub point: Vector3<f64>,
-    /// The outward unit normal of its face.
+    /// The **outward** unit normal of its face (away from the material;
+    /// the opposite of a contact site's normal).
     pub normal: Vector3<f64>,
     /// Its face.
     pub face: usize,
+}
+
+impl SurfaceSample {
+    /// The **inward** unit normal at the sample, `-normal`: the direction a
+    /// finger touching there pushes, as a contact site carries it.
+    pub fn inward_normal(&self) -> Vector3<f64> {
+        -self.normal
+    }
 }
 
 /// A mesh prepared for queries (a bounding-volume hierarchy and pseudo-normals).

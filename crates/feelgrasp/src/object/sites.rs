@@ -56,12 +56,15 @@ impl Default for SiteOptions {
     }
 }
 
-/// A candidate contact.
+/// A candidate contact: a surface point with the **inward** normal.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct ContactSite {
     /// The point, on the surface (m).
     pub point: Vector3<f64>,
-    /// Inward unit normal: the direction of the finger's push.
+    /// **Inward** unit normal (into the material): the direction of the
+    /// finger's push. The opposite of the outward face normal that
+    /// [`super::queries::SurfaceSample`] and [`super::queries::RayHit`]
+    /// carry (their `inward_normal()` is this one).
     pub normal: Vector3<f64>,
     /// The patch it lies on.
     pub patch: usize,
