@@ -570,36 +570,6 @@ impl HandModel {
         }
     }
 
-    /// Independent joint indices (into the joint vector) that move `link`,
-    /// from the root outward.
-    ///
-    /// # Panics
-    /// When `link` is not a link (see [`HandModel::try_chain_dofs`]).
-    pub fn chain_dofs(&self, link: usize) -> Vec<usize> {
-        self.try_chain_dofs(link).unwrap_or_else(|e| panic!("{e}"))
-    }
-
-    /// [`HandModel::chain_dofs`], with [`HandError::IndexOutOfRange`] for
-    /// a link index past the links.
-    pub fn try_chain_dofs(&self, link: usize) -> Result<Vec<usize>> {
-        super::error::check_index("link", link, 0..self.links.len())?;
-        let mut out = Vec::new();
-        let mut cur = link;
-        while let Some(k) = self.parent_joint.get(cur).copied().flatten() {
-            match self.sources[k] {
-                Source::Free(i) | Source::Mimic { index: i, .. } => {
-                    if !out.contains(&i) {
-                        out.push(i)
-                    }
-                }
-                Source::Fixed => {}
-            }
-            cur = self.joints[k].parent;
-        }
-        out.reverse();
-        Ok(out)
-    }
-
     /// The joint vector with every joint at the middle of its range.
     pub fn mid_joints(&self) -> Vec<f64> {
         self.free_joints()

@@ -1,11 +1,42 @@
-//! Jacobians of points on links with respect to the joint vector.
+//! The joints that move a link, and Jacobians of points on links with
+//! respect to the joint vector.
 
 use nalgebra::{DMatrix, Isometry3, Point3, Vector3};
 
-use crate::hand::error::{HandError, Result};
+use crate::hand::error::{check_index, HandError, Result};
 use crate::hand::model::{HandModel, JointKind, Source};
 
 impl HandModel {
+    /// Independent joint indices (into the joint vector) that move `link`,
+    /// from the root outward.
+    ///
+    /// # Panics
+    /// When `link` is not a link (see [`HandModel::try_chain_dofs`]).
+    pub fn chain_dofs(&self, link: usize) -> Vec<usize> {
+        self.try_chain_dofs(link).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`HandModel::chain_dofs`], with [`HandError::IndexOutOfRange`] for
+    /// a link index past the links.
+    pub fn try_chain_dofs(&self, link: usize) -> Result<Vec<usize>> {
+        check_index("link", link, 0..self.links.len())?;
+        let mut out = Vec::new();
+        let mut cur = link;
+        while let Some(k) = self.parent_joint.get(cur).copied().flatten() {
+            match self.sources[k] {
+                Source::Free(i) | Source::Mimic { index: i, .. } => {
+                    if !out.contains(&i) {
+                        out.push(i)
+                    }
+                }
+                Source::Fixed => {}
+            }
+            cur = self.joints[k].parent;
+        }
+        out.reverse();
+        Ok(out)
+    }
+
     /// The 6 x dof geometric Jacobian of a point fixed in `link` (local
     /// coordinates `point`): rows 0-2 the linear velocity `z_k x (x - o_k)`
     /// (revolute) or `z_k` (prismatic), rows 3-5 the angular velocity `z_k`,
