@@ -6,7 +6,7 @@
 use nalgebra::{Isometry3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::actuation::Actuator;
+use super::drive::actuator::Actuator;
 use super::error::{HandError, Result};
 
 /// How a joint moves its child link.
@@ -568,26 +568,6 @@ impl HandModel {
                 offset,
             } => multiplier * q[index] + offset,
         }
-    }
-
-    /// Independent joint indices (into the joint vector) that move `link`,
-    /// from the root outward.
-    pub fn chain_dofs(&self, link: usize) -> Vec<usize> {
-        let mut out = Vec::new();
-        let mut cur = link;
-        while let Some(k) = self.parent_joint.get(cur).copied().flatten() {
-            match self.sources[k] {
-                Source::Free(i) | Source::Mimic { index: i, .. } => {
-                    if !out.contains(&i) {
-                        out.push(i)
-                    }
-                }
-                Source::Fixed => {}
-            }
-            cur = self.joints[k].parent;
-        }
-        out.reverse();
-        out
     }
 
     /// The joint vector with every joint at the middle of its range.
