@@ -8,8 +8,9 @@ use std::collections::BTreeMap;
 use nalgebra::{Point3, Vector3};
 
 use super::error::{bad, Result};
-use super::schema::{arr, GoalVerdict, PlannedContact, PlannedGrasp, Pose, TouchError};
+use super::schema::{arr, ClearanceFigures, GoalVerdict, PlannedContact, PlannedGrasp, Pose, TouchError};
 use super::search::{Accepted, SearchContext};
+use crate::hand::clearance::{PairClass, Scene};
 use crate::hand::model::HandModel;
 use crate::restraint::analysis::{analyze, AnalysisOptions};
 use crate::restraint::contact::ContactModel;
@@ -125,6 +126,13 @@ pub fn build_grasp(ctx: &SearchContext, g: &Accepted, rank: usize) -> Result<Pla
         .map_err(|e| bad("contacts", format!("the planned contacts do not form a grasp: {e}")))?;
     let quality = analyze(&grasp, &AnalysisOptions::default());
     let approach = palm.rotation * Vector3::z();
+    let scene = Scene {
+        palm_pose: palm,
+        object: Some(ctx.query),
+        resting_pose: Some(ctx.on_table),
+    };
+    let full = ctx.clearance.check(q, &scene, cfg.penetration_tolerance)?;
+    let smallest = |c: PairClass| full.smallest(c).map(|p| p.signed_distance());
     Ok(PlannedGrasp {
         rank,
         score: g.score(&cfg.weights()),
@@ -139,6 +147,11 @@ pub fn build_grasp(ctx: &SearchContext, g: &Accepted, rank: usize) -> Result<Pla
         touch_error: TouchError {
             position: pe,
             normal: ne,
+        },
+        clearance: ClearanceFigures {
+            object: smallest(PairClass::HandObject).unwrap_or(f64::INFINITY),
+            table: smallest(PairClass::HandTable).unwrap_or(f64::INFINITY),
+            hand: smallest(PairClass::HandHand),
         },
         collision_space_pairs: g.collision_pairs,
         quality_input: spec,

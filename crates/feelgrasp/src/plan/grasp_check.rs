@@ -56,14 +56,11 @@ pub fn clearance_fault(
         object: Some(object),
         resting_pose: Some(*on_table),
     };
-    let report = clear.check(&c.joints, &scene, tolerance)?;
-    if report.is_clear() {
-        return Ok(None);
-    }
-    Ok(Some(match report.worst().map(|w| w.class) {
-        Some(PairClass::HandObject) => "a link penetrates the object",
-        Some(PairClass::HandTable) => "a link penetrates the table",
-        _ => "two links of the hand collide",
+    let verdict = clear.verdict(&c.joints, &scene, tolerance)?;
+    Ok(verdict.map(|class| match class {
+        PairClass::HandObject => "a link penetrates the object",
+        PairClass::HandTable => "a link penetrates the table",
+        PairClass::HandHand => "two links of the hand collide",
     }))
 }
 

@@ -132,6 +132,18 @@ pub struct TouchError {
     pub normal: f64,
 }
 
+/// The smallest signed distances of the posed hand (m; negative is a
+/// penetration), from the full clearance check ([`crate::hand::clearance`]).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct ClearanceFigures {
+    /// Hand against the object's mesh (the touching links are at about 0).
+    pub object: f64,
+    /// Hand against the table.
+    pub table: f64,
+    /// Between the hand's own links (`null` without checked pairs).
+    pub hand: Option<f64>,
+}
+
 /// One grasp.
 #[derive(Debug, Clone, Serialize)]
 pub struct PlannedGrasp {
@@ -157,6 +169,8 @@ pub struct PlannedGrasp {
     pub joint_torques: BTreeMap<String, f64>,
     /// Forward kinematics against the contacts.
     pub touch_error: TouchError,
+    /// The full clearance check of the posed hand.
+    pub clearance: ClearanceFigures,
     /// Pairs of fingers with a contact in their collision space (eq. 9).
     pub collision_space_pairs: usize,
     /// The contacts as `feelgrasp quality` reads them.

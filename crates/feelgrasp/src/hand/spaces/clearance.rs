@@ -40,7 +40,7 @@ use crate::hand::collision::{
     link_separation, nv, prepare_links, pv, to_pose, LinkShape, Separation,
 };
 use crate::hand::error::{HandError, Result};
-use crate::hand::link_object::object_separation;
+use crate::hand::link_object::{object_penetrates, object_separation};
 use crate::hand::model::HandModel;
 use crate::object::queries::MeshQuery;
 
@@ -267,6 +267,11 @@ impl HandClearance {
         })
     }
 
+    /// The hand it was prepared for.
+    pub fn hand(&self) -> &HandModel {
+        &self.hand
+    }
+
     /// The pairs of links checked against each other.
     pub fn checked_pairs(&self) -> Vec<(String, String)> {
         self.pairs
@@ -377,6 +382,59 @@ impl HandClearance {
             }
         }
         Ok(report)
+    }
+}
+
+impl HandClearance {
+    /// The verdict of [`HandClearance::check`] without its figures: the
+    /// first class (table, hand, object) in which a link penetrates deeper
+    /// than `tolerance`, or `None` when the hand is clear. The object is
+    /// tested last and by intersection with the links shrunk by the
+    /// tolerance, which visits only the triangles near them: on a large
+    /// mesh this is many times faster than measuring every distance.
+    pub fn verdict(&self, q: &[f64], scene: &Scene, tolerance: f64) -> Result<Option<PairClass>> {
+        if !(tolerance.is_finite() && tolerance >= 0.0) {
+            return Err(HandError::BadArgument(format!(
+                "clearance tolerance must be finite and non-negative, got {tolerance}"
+            )));
+        }
+        let mut poses = self.hand.link_poses(q)?;
+        for p in poses.iter_mut() {
+            *p = scene.palm_pose * *p;
+        }
+        if let Some(r) = scene.resting_pose {
+            let inv = r.inverse();
+            let (origin, up) = (inv.translation.vector, inv.rotation * Vector3::z());
+            for (l, shapes) in self.shapes.iter().enumerate() {
+                for s in shapes {
+                    if table_separation(&poses[l], s, &origin, &up)?.signed_distance < -tolerance {
+                        return Ok(Some(PairClass::HandTable));
+                    }
+                }
+            }
+        }
+        for &(a, b) in &self.pairs {
+            if let Some(sep) = link_separation(&poses[a], &self.shapes[a], &poses[b], &self.shapes[b])? {
+                if sep.signed_distance < -tolerance {
+                    return Ok(Some(PairClass::HandHand));
+                }
+            }
+        }
+        if let Some(mesh) = scene.object {
+            if !mesh.is_oriented() {
+                return Err(HandError::BadArgument(
+                    "the object query has no pseudo-normals: build it with MeshQuery::new".into(),
+                ));
+            }
+            for (l, shapes) in self.shapes.iter().enumerate() {
+                for s in shapes {
+                    if object_penetrates(&poses[l], s, mesh, tolerance)? {
+                        return Ok(Some(PairClass::HandObject));
+                    }
+                }
+            }
+        }
+        Ok(None)
     }
 }
 

@@ -201,3 +201,48 @@ fn contact_with_mesh(pose: &Pose, s: &LinkShape, mesh: &MeshQuery) -> Result<Sep
         mesh.trimesh(),
     )
 }
+
+/// Whether one shape of a link at `w` penetrates the object by more than
+/// `tol` (the verdict of [`object_separation`] against `-tol`, found
+/// without measuring the distance): a capsule or ball of radius `r > tol`
+/// penetrates deeper than `tol` exactly when its core comes within `r -
+/// tol` of the surface or lies inside, so the shrunk shape is tested for
+/// intersection with the mesh (the tree visits only the triangles near
+/// it) and, when it meets none, one core point for being inside. Other
+/// shapes are measured when they meet the surface or lie inside.
+pub(crate) fn object_penetrates(
+    w: &Isometry3<f64>,
+    s: &LinkShape,
+    mesh: &MeshQuery,
+    tol: f64,
+) -> Result<bool> {
+    let exact = || -> Result<bool> { Ok(object_separation(w, s, mesh)?.signed_distance < -tol) };
+    if let Some((a, b, r)) = s.core {
+        if r <= tol {
+            return exact();
+        }
+        let (a, b) = ((w * Point3::from(a)).coords, (w * Point3::from(b)).coords);
+        let shrunk = parry3d_f64::shape::Capsule::new(pv(&a), pv(&b), r - tol);
+        let meets = guarded("link-object intersection", || {
+            parry3d_f64::query::intersection_test(
+                &Pose::IDENTITY,
+                &shrunk,
+                &Pose::IDENTITY,
+                mesh.trimesh(),
+            )
+            .ok()
+            .map(|i| i.intersecting)
+        })?;
+        return Ok(meets || inside(mesh, &(0.5 * (a + b))));
+    }
+    let pose = to_pose(&(w * s.local));
+    let meets = guarded("link-object intersection", || {
+        parry3d_f64::query::intersection_test(&pose, s.shape.0.as_ref(), &Pose::IDENTITY, mesh.trimesh())
+            .ok()
+            .map(|i| i.intersecting)
+    })?;
+    if meets || inside(mesh, &(w * s.local).translation.vector) {
+        return exact();
+    }
+    Ok(false)
+}
