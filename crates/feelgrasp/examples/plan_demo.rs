@@ -16,9 +16,9 @@ fn main() {
     if let Some(o) = args.get(4) { cfg.oversample = o.parse().unwrap(); }
     let p = plan(&object, g, &cfg).unwrap();
     for s in &p.report.stages {
-        eprintln!("{:20} {:>7} {:16} -> {:>6}  (not tried {:>5}) {:.4}s {:?}", s.name, s.input, s.unit, s.output, s.not_tried, s.seconds, s.reasons.iter().take(3).map(|r| format!("{} x{}", r.reason, r.count)).collect::<Vec<_>>());
+        eprintln!("{:20} {:>7} {:16} -> {:>6}  (not tried {:>5}) {:.4}s {:?}", s.name, s.input, s.unit, s.output, s.not_tried, s.seconds.unwrap_or(0.0), s.reasons.iter().take(3).map(|r| format!("{} x{}", r.reason, r.count)).collect::<Vec<_>>());
     }
-    eprintln!("total {:.3}s  {:?}", p.report.seconds, p.report.empty_because);
+    eprintln!("total {:.3}s  {:?}", p.report.seconds.unwrap_or(0.0), p.report.empty_because);
     for g in &p.grasps {
         eprintln!("#{} score {:.3} margin {:.2} eps {:?} err {:.2e}/{:.2e} approach {:?} spots {:?}", g.rank, g.score, g.verdict.margin, g.quality.epsilon_l1, g.touch_error.position, g.touch_error.normal, g.approach_on_table.map(|v| (v*100.0).round()/100.0), g.contacts.iter().map(|c| format!("{}:{}@{:?}", c.finger, c.spot, c.point.map(|v| (v*1000.0).round()))).collect::<Vec<_>>());
     }

@@ -168,6 +168,10 @@ pub struct PlanConfig {
     pub diversity_distance: f64,
     /// ... or palm rotation (rad).
     pub diversity_angle: f64,
+    /// Record each stage's time in the report. Without timings the plan is
+    /// the same, byte for byte, for the same inputs and seed on any machine
+    /// and any number of threads.
+    pub timings: bool,
 }
 
 impl PlanConfig {
@@ -198,6 +202,7 @@ impl PlanConfig {
             oversample: 8,
             diversity_distance: 0.01,
             diversity_angle: 0.5,
+            timings: true,
         }
     }
 

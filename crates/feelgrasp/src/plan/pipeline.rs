@@ -301,15 +301,21 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
         grasps.push(build_grasp(&ctx, &accepted[i], rank + 1)?);
     }
     let rp = &a.resting_poses[pose_index];
-    let report = PlanReport {
+    let mut report = PlanReport {
         empty_because: if grasps.is_empty() {
             PlanReport::explain_empty(&stages)
         } else {
             None
         },
         stages,
-        seconds: start.elapsed().as_secs_f64(),
+        seconds: Some(start.elapsed().as_secs_f64()),
     };
+    if !cfg.timings {
+        report.seconds = None;
+        for s in &mut report.stages {
+            s.seconds = None;
+        }
+    }
     Ok(Plan {
         schema: "feelgrasp-plan",
         version: PLAN_SCHEMA_VERSION,

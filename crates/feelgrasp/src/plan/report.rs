@@ -31,8 +31,10 @@ pub struct StageReport {
     /// Items not examined because enough grasps were already found (the
     /// expensive stages run best first).
     pub not_tried: usize,
-    /// Wall-clock time (s).
-    pub seconds: f64,
+    /// Wall-clock time (s); absent when the plan is made without timings
+    /// ([`PlanConfig::timings`](super::PlanConfig::timings)).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seconds: Option<f64>,
     /// Why items were eliminated, commonest first (at most eight).
     pub reasons: Vec<Reason>,
     /// A remark on what the stage did, when its counts need one.
@@ -117,7 +119,7 @@ impl StageTally {
             input: self.input,
             output: self.output,
             not_tried: self.not_tried,
-            seconds: self.start.elapsed().as_secs_f64(),
+            seconds: Some(self.start.elapsed().as_secs_f64()),
             reasons,
             note: self.note,
         }
@@ -157,8 +159,10 @@ pub struct PlanReport {
     /// candidates and its commonest reason.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub empty_because: Option<String>,
-    /// Total wall-clock time (s), object analysis excluded.
-    pub seconds: f64,
+    /// Total wall-clock time (s), object analysis excluded; absent without
+    /// timings.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seconds: Option<f64>,
 }
 
 impl PlanReport {

@@ -225,7 +225,7 @@ pub fn search(ctx: &SearchContext, assignments: &[Assignment]) -> Result<(Vec<Ac
                 input: c.input,
                 output: c.output,
                 not_tried: c.not_tried,
-                seconds: c.seconds,
+                seconds: Some(c.seconds),
                 reasons,
                 note: (k == PALM).then(|| {
                     "the hand stages run best first; their seconds are summed over threads".to_string()
