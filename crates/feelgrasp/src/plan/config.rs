@@ -155,6 +155,9 @@ pub struct PlanConfig {
     pub max_pairs: usize,
     /// Most third contacts tried with each pair.
     pub thirds_per_pair: usize,
+    /// Most assignments given to the palm-pose optimiser of a hand other
+    /// than the PAMH (each costs milliseconds), best first.
+    pub max_fits: usize,
     /// Penetration accepted between a link and the object, the table or
     /// another link (m).
     pub penetration_tolerance: f64,
@@ -197,6 +200,7 @@ impl PlanConfig {
             max_candidates: 160,
             max_pairs: 240,
             thirds_per_pair: 12,
+            max_fits: 1500,
             penetration_tolerance: crate::hand::clearance::PLANNER_TOLERANCE,
             workspace_resolution: 0.004,
             oversample: 8,
@@ -293,6 +297,7 @@ impl PlanConfig {
             ("max_candidates", self.max_candidates),
             ("max_pairs", self.max_pairs),
             ("thirds_per_pair", self.thirds_per_pair),
+            ("max_fits", self.max_fits),
         ] {
             if !(1..=100_000).contains(&v) {
                 return Err(bad(field, format!("must lie in 1..=100000, got {v}")));

@@ -53,6 +53,7 @@ pub mod ranking;
 pub mod report;
 pub mod restraint_stage;
 pub mod schema;
+pub mod self_collision;
 pub mod span;
 pub mod touch;
 pub mod tuples;

@@ -101,12 +101,26 @@ pub fn touchers(hand: &HandModel) -> Vec<Vec<Toucher>> {
 /// Weight of the pad-normal residual (m per unit of normal error).
 const FACE_WEIGHT: f64 = 0.004;
 /// Weight of a cylinder's `axis . n` residual (m).
-const AXIS_WEIGHT: f64 = 0.02;
+const AXIS_WEIGHT: f64 = 0.005;
+/// Least height of a link's surface above the table in the fit (m).
+const TABLE_MARGIN: f64 = 0.002;
 /// Position residual accepted (m).
 pub const FIT_TOLERANCE: f64 = 1e-5;
 
 struct Problem<'a> {
     hand: &'a HandModel,
+    /// Weight of the pad-normal pull: on while finding the basin, off to
+    /// meet the contacts exactly.
+    face: f64,
+    /// Weight of a cylinder's `axis . n` pull (on, then off, as `face`).
+    axis: f64,
+    /// The contact points.
+    points: Vec<Vector3<f64>>,
+    /// Object frame to table frame.
+    table: Isometry3<f64>,
+    /// Core ends and radii of every link's round shapes (link frame), for
+    /// the table term.
+    cores: Vec<(usize, Vector3<f64>, f64)>,
     touch: Vec<&'a Toucher>,
     feet: Vec<Vector3<f64>>,
     normals: Vec<Vector3<f64>>,
@@ -129,19 +143,26 @@ impl Problem<'_> {
         for (k, t) in self.touch.iter().enumerate() {
             let lp = poses[t.link];
             let foot = t.a + (t.b - t.a) * x.s[k];
-            let world = x.rot * (lp * Point3::from(foot)).coords + x.pos;
-            let miss = world - self.feet[k];
-            out.extend_from_slice(&[miss.x, miss.y, miss.z]);
             let rot = x.rot * lp.rotation;
             let axis = (rot * (t.b - t.a)).normalize();
             let n = self.normals[k];
-            out.push(if t.cylinder { AXIS_WEIGHT * axis.dot(&n) } else { 0.0 });
-            let m = rot * t.normal;
+            let m = surface_normal(t, &axis, &n);
+            let world = x.rot * (lp * Point3::from(foot)).coords + x.pos + m * t.radius;
+            let miss = world - self.points[k];
+            out.extend_from_slice(&[miss.x, miss.y, miss.z]);
+            out.push(if t.cylinder { self.axis * axis.dot(&n) } else { 0.0 });
+            let pad = rot * t.normal;
             // The pad normal's miss, square to the core (turning about the
             // core is free for a round link).
-            let mut e = m - n;
+            let mut e = pad - n;
             e -= axis * axis.dot(&e);
-            out.extend_from_slice(&[FACE_WEIGHT * e.x, FACE_WEIGHT * e.y, FACE_WEIGHT * e.z]);
+            out.extend_from_slice(&[self.face * e.x, self.face * e.y, self.face * e.z]);
+        }
+        // Every core end at least its radius (and 2 mm) above the table.
+        for &(link, p, r) in &self.cores {
+            let world = x.rot * (poses[link] * Point3::from(p)).coords + x.pos;
+            let h = (self.table * Point3::from(world)).z - r - TABLE_MARGIN;
+            out.push(h.min(0.0));
         }
     }
 
@@ -199,6 +220,7 @@ pub fn fit(
     touch: &[&Toucher],
     points: &[Vector3<f64>],
     normals: &[Vector3<f64>],
+    on_table: &Isometry3<f64>,
 ) -> Option<Configuration> {
     let limits = hand.limits();
     let feet: Vec<Vector3<f64>> = touch
@@ -206,35 +228,148 @@ pub fn fit(
         .zip(points.iter().zip(normals))
         .map(|(t, (p, n))| p - n * t.radius)
         .collect();
-    let prob = Problem {
+    let mut prob = Problem {
         hand,
+        face: FACE_WEIGHT,
+        axis: AXIS_WEIGHT,
+        points: points.to_vec(),
         touch: touch.to_vec(),
         feet,
         normals: normals.to_vec(),
         limits: limits.clone(),
+        table: *on_table,
+        cores: link_cores(hand),
     };
     let mut poses = vec![Isometry3::identity(); hand.links.len()];
     let starts: [f64; 3] = [0.5, 0.25, 0.75];
     for frac in starts {
-        let q0: Vec<f64> = limits.iter().map(|(lo, hi)| lo + frac * (hi - lo)).collect();
-        hand.link_poses_into(&q0, &mut poses);
-        let s0: Vec<f64> = touch.iter().map(|t| 0.5 * (t.s_range.0 + t.s_range.1)).collect();
-        let pads: Vec<Vector3<f64>> = touch
+        let Some(x0) = start(&prob, frac, &limits, &mut poses) else {
+            continue;
+        };
+        // First with the pads pulled toward the normals (the basin), then
+        // without (the contacts met exactly, the pads as close as found).
+        (prob.face, prob.axis) = (FACE_WEIGHT, AXIS_WEIGHT);
+        let Some(x1) = solve(&prob, x0, &mut poses, f64::INFINITY, 60) else {
+            continue;
+        };
+        prob.face = 0.0;
+        let Some(x) = solve(&prob, x1, &mut poses, FIT_TOLERANCE, 150) else {
+            continue;
+        };
+        let conf = configuration(&prob, &x, &mut poses);
+        if faces(&prob, &x, &mut poses) && conf.normal_error <= super::search::GENERIC_NORMAL_TOLERANCE {
+            return Some(conf);
+        }
+    }
+    // The rims: each cylinder touching with the edge of its free end.
+    if touch.iter().any(|t| t.cylinder) {
+        let rims: Vec<Toucher> = touch
             .iter()
-            .zip(&s0)
-            .map(|(t, s)| (poses[t.link] * Point3::from(t.a + (t.b - t.a) * *s)).coords)
+            .map(|t| Toucher {
+                s_range: if t.cylinder { (1.0, 1.0) } else { t.s_range },
+                ..(*t).clone()
+            })
             .collect();
-        let dirs: Vec<Vector3<f64>> = touch.iter().map(|t| poses[t.link].rotation * t.normal).collect();
-        let (rot, pos) = kabsch(&pads, &prob.feet, &dirs, normals, 0.03);
-        let x0 = State { rot, pos, q: q0, s: s0 };
-        if let Some(x) = solve(&prob, x0, &mut poses) {
-            return Some(configuration(&prob, &x, &mut poses));
+        let refs: Vec<&Toucher> = rims.iter().collect();
+        let mut rim = Problem {
+            touch: refs,
+            face: FACE_WEIGHT,
+            axis: 0.0,
+            ..prob
+        };
+        for frac in starts {
+            let Some(x1) = start(&rim, frac, &limits, &mut poses).and_then(|x0| solve(&rim, x0, &mut poses, f64::INFINITY, 60)) else {
+                continue;
+            };
+            rim.face = 0.0;
+            if let Some(x) = solve(&rim, x1, &mut poses, FIT_TOLERANCE, 150) {
+                let conf = configuration(&rim, &x, &mut poses);
+                if faces(&rim, &x, &mut poses) && conf.normal_error <= super::search::GENERIC_NORMAL_TOLERANCE {
+                    return Some(conf);
+                }
+            }
+            rim.face = FACE_WEIGHT;
         }
     }
     None
 }
 
-fn solve(prob: &Problem, mut x: State, poses: &mut [Isometry3<f64>]) -> Option<State> {
+/// The start at `frac` of every joint range: the joints there, the feet
+/// mid-pad and the palm pose of Kabsch's fit of pads to contacts.
+fn start(prob: &Problem, frac: f64, limits: &[(f64, f64)], poses: &mut [Isometry3<f64>]) -> Option<State> {
+    let q0: Vec<f64> = limits.iter().map(|(lo, hi)| lo + frac * (hi - lo)).collect();
+    prob.hand.link_poses_into(&q0, poses);
+    let s0: Vec<f64> = prob.touch.iter().map(|t| 0.5 * (t.s_range.0 + t.s_range.1)).collect();
+    let pads: Vec<Vector3<f64>> = prob
+        .touch
+        .iter()
+        .zip(&s0)
+        .map(|(t, s)| (poses[t.link] * Point3::from(t.a + (t.b - t.a) * *s)).coords)
+        .collect();
+    let dirs: Vec<Vector3<f64>> = prob.touch.iter().map(|t| poses[t.link].rotation * t.normal).collect();
+    let (rot, pos) = kabsch(&pads, &prob.feet, &dirs, &prob.normals, 0.03);
+    Some(State { rot, pos, q: q0, s: s0 })
+}
+
+/// The outward normal of a toucher's surface where it meets a contact of
+/// inward normal `n` (`axis` the core's direction): `n` itself on a
+/// capsule; on a cylinder's side the nearest normal it has, `n` made
+/// square to the axis.
+fn surface_normal(t: &Toucher, axis: &Vector3<f64>, n: &Vector3<f64>) -> Vector3<f64> {
+    if !t.cylinder {
+        return *n;
+    }
+    (n - axis * axis.dot(n)).try_normalize(1e-9).unwrap_or(*n)
+}
+
+/// The ends of every capsule, ball and cylinder core of the hand, with
+/// the radius (a cylinder's side counts; its flat ends are approximated
+/// by the rounded ones).
+fn link_cores(hand: &HandModel) -> Vec<(usize, Vector3<f64>, f64)> {
+    let mut out = Vec::new();
+    for (l, link) in hand.links.iter().enumerate() {
+        for s in &link.shapes {
+            if let Some((a, b, r)) = match s {
+                Shape::Capsule { .. } | Shape::Sphere { .. } | Shape::Cylinder { .. } => s.core(),
+                _ => None,
+            } {
+                out.push((l, a, r));
+                if (b - a).norm() > 1e-9 {
+                    out.push((l, b, r));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Whether every pad faces its contact: its outward normal, square to the
+/// core, within 60 degrees of the contact normal's part square to the core.
+fn faces(prob: &Problem, x: &State, poses: &mut [Isometry3<f64>]) -> bool {
+    prob.hand.link_poses_into(&x.q, poses);
+    prob.touch.iter().enumerate().all(|(k, t)| {
+        let rot = x.rot * poses[t.link].rotation;
+        let axis = (rot * (t.b - t.a)).normalize();
+        let flat = |v: Vector3<f64>| {
+            let w = v - axis * axis.dot(&v);
+            w.try_normalize(1e-9)
+        };
+        match (flat(rot * t.normal), flat(prob.normals[k])) {
+            (Some(m), Some(n)) => m.dot(&n) >= 0.5,
+            _ => true,
+        }
+    })
+}
+
+/// Damped least squares from `x`; `None` unless the feet's miss ends
+/// within `accept` (m).
+fn solve(
+    prob: &Problem,
+    mut x: State,
+    poses: &mut [Isometry3<f64>],
+    accept: f64,
+    iterations: usize,
+) -> Option<State> {
     let n = 6 + x.q.len() + x.s.len();
     let mut r = Vec::new();
     let mut r2 = Vec::new();
@@ -242,7 +377,7 @@ fn solve(prob: &Problem, mut x: State, poses: &mut [Isometry3<f64>]) -> Option<S
     let mut c = cost(&r);
     let mut lambda = 1e-3;
     let h = 1e-7;
-    for _ in 0..80 {
+    for _ in 0..iterations {
         let m = r.len();
         let mut jac = DMatrix::zeros(m, n);
         for k in 0..n {
@@ -288,7 +423,7 @@ fn solve(prob: &Problem, mut x: State, poses: &mut [Isometry3<f64>]) -> Option<S
             break;
         }
     }
-    (position_miss(&r, prob.touch.len()) <= FIT_TOLERANCE).then_some(x)
+    (position_miss(&r, prob.touch.len()) <= accept).then_some(x)
 }
 
 /// The largest foot miss in the residuals (7 per contact, the first 3 the miss).
@@ -305,13 +440,18 @@ fn configuration(prob: &Problem, x: &State, poses: &mut [Isometry3<f64>]) -> Con
     for (k, t) in prob.touch.iter().enumerate() {
         let lp = poses[t.link];
         let foot = t.a + (t.b - t.a) * x.s[k];
-        let n_link = lp.rotation.inverse() * (x.rot.inverse() * prob.normals[k]);
-        let local = foot + n_link * t.radius;
-        let world_foot = x.rot * (lp * Point3::from(foot)).coords + x.pos;
-        pe = pe.max((world_foot - prob.feet[k]).norm());
-        if t.cylinder {
-            let axis = (t.b - t.a).normalize();
-            ne = ne.max(axis.dot(&n_link).abs().asin());
+        let rot = x.rot * lp.rotation;
+        let axis = (rot * (t.b - t.a)).normalize();
+        let m = surface_normal(t, &axis, &prob.normals[k]);
+        let local = foot + rot.inverse() * m * t.radius;
+        let world = x.rot * (lp * Point3::from(local)).coords + x.pos;
+        pe = pe.max((world - prob.points[k]).norm());
+        let n = prob.normals[k];
+        // At the rim of a cylinder's end every normal between the side's
+        // and the end face's supports the surface: an edge contact.
+        let rim = t.cylinder && x.s[k] >= 1.0 - 1e-6 && axis.dot(&n) >= 0.0;
+        if !rim {
+            ne = ne.max(m.dot(&n).clamp(-1.0, 1.0).acos());
         }
         touches.push(Touch {
             finger: t.finger,

@@ -163,6 +163,10 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
         third_spacing: 0.015,
         max_pairs: cfg.max_pairs,
         thirds_per_pair: cfg.thirds_per_pair,
+        max_across: match gripper {
+            Gripper::Pamh(_) => 0.7,
+            Gripper::Model(_) => 1.0,
+        },
     };
     let mut st = StageTally::start("pairs", "contact pairs");
     let (tuple_list, counts) = tuples(&cands, &limits);
@@ -243,7 +247,10 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
 
     // 6-10. The hand stages, best first.
     let workspace = Workspace::compute(hand, cfg.workspace_resolution)?;
-    let clearance = HandClearance::new(hand)?;
+    let allowed = super::self_collision::built_in_contacts(hand, cfg.seed)?;
+    let pairs: Vec<(&str, &str)> = allowed.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+    let clearance = HandClearance::with_allowed(hand, &pairs)?;
+
     let ctx = SearchContext {
         gripper,
         cfg,
@@ -335,6 +342,7 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
             urdf_file: None,
             root_link: hand.links[0].name.clone(),
             joints: hand.free_joints().map(|j| j.name.clone()).collect(),
+            allowed_contacts: allowed,
         },
         goal: cfg.goal,
         settings: cfg.clone(),

@@ -80,6 +80,9 @@ pub struct PlanHand {
     pub root_link: String,
     /// The free joints, in joint-vector order.
     pub joints: Vec<String>,
+    /// Pairs of links the model puts in contact by construction, allowed
+    /// to touch ([`crate::plan::self_collision`]).
+    pub allowed_contacts: Vec<(String, String)>,
 }
 
 /// One contact of a grasp.

@@ -100,7 +100,7 @@ const PAMH_ORDERS: [[usize; 3]; 2] = [[1, 2, 0], [2, 1, 0]];
 /// Largest angle (rad) between a finger's pad normal and its contact's
 /// normal after the best common rotation, for an order of fingers to be
 /// kept (any hand but the PAMH).
-const FACING_ANGLE: f64 = 1.3;
+const FACING_ANGLE: f64 = 1.0;
 
 /// The orders of fingers worth trying for tuple `t`.
 pub fn assignments(
@@ -191,8 +191,12 @@ pub fn search(ctx: &SearchContext, assignments: &[Assignment]) -> Result<(Vec<Ac
     let mut counts: Vec<Count> = vec![Count::default(); 6];
     let mut accepted = Vec::new();
     let mut next = 0;
-    while next < assignments.len() && accepted.len() < target {
-        let end = (next + CHUNK).min(assignments.len());
+    let limit = match ctx.gripper {
+        Gripper::Pamh(_) => assignments.len(),
+        Gripper::Model(_) => assignments.len().min(cfg.max_fits),
+    };
+    while next < limit && accepted.len() < target {
+        let end = (next + CHUNK).min(limit);
         let outs: Vec<Result<(Vec<Count>, Option<Accepted>)>> = assignments[next..end]
             .par_iter()
             .map(|a| try_assignment(ctx, &cases, a))
@@ -276,7 +280,7 @@ fn try_assignment(
                     .iter()
                     .map(|&f| ctx.touch[f].get(set).unwrap_or(&ctx.touch[f][0]))
                     .collect();
-                if let Some(conf) = fit(hand, &tl, &pts, &nrm) {
+                if let Some(conf) = fit(hand, &tl, &pts, &nrm, &ctx.on_table) {
                     if (ctx.on_table * conf.palm).translation.vector.z > 0.0 {
                         out.push((conf.palm, Some(conf)));
                         break;

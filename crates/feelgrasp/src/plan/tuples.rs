@@ -31,6 +31,10 @@ pub struct TupleLimits {
     pub max_pairs: usize,
     /// Most third contacts per pair.
     pub thirds_per_pair: usize,
+    /// Largest `|n . u|` of the third contact's normal `n` with the pair's
+    /// line `u`: 0.7 for the PAMH, whose thumb pushes across the line; 1
+    /// for hands whose third finger may stand beside one of the pair.
+    pub max_across: f64,
 }
 
 /// The half-angle of the antipodal test for friction `mu`: the friction
@@ -126,8 +130,8 @@ pub fn tuples(c: &[Candidate], lim: &TupleLimits) -> (Vec<Tuple>, TupleCounts) {
 }
 
 /// The best third contacts for the pair `(a, b)`: within reach of the
-/// pair's line, apart from both, pushing across the pair's line
-/// (`|n . u| <= 0.7`) and toward it; scored by surface, by how square
+/// pair's line, apart from both, pushing toward it (and across it, `|n .
+/// u| <= max_across`); scored by surface, by how square
 /// the push is to the line and by how near its line of action passes the
 /// midpoint.
 fn thirds_for(c: &[Candidate], a: usize, b: usize, lim: &TupleLimits) -> Vec<usize> {
@@ -149,12 +153,13 @@ fn thirds_for(c: &[Candidate], a: usize, b: usize, lim: &TupleLimits) -> Vec<usi
             continue;
         }
         let across = t.normal.dot(&u).abs();
-        if across > 0.7 || t.normal.dot(&to_mid) <= 0.0 {
+        if across > lim.max_across || t.normal.dot(&to_mid) <= 0.0 {
             continue;
         }
         // Distance of the line of action from the midpoint.
         let miss = (to_mid - t.normal * t.normal.dot(&to_mid)).norm();
-        let score = t.surface * (1.0 - across) / (1.0 + miss / w) / (1.0 + dist / lim.third_reach);
+        let square = 1.0 - across / (lim.max_across + 0.5);
+        let score = t.surface * square / (1.0 + miss / w) / (1.0 + dist / lim.third_reach);
         scored.push((score, k));
     }
     scored.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
