@@ -38,9 +38,21 @@ fn pose_on_table(a: &Analysis, index: usize) -> Isometry3<f64> {
     )
 }
 
-/// The least width of a convex hull: the smallest extent along a facet normal.
+/// Facet normals tried by [`least_width`].
+const WIDTH_DIRECTIONS: usize = 512;
+
+/// The least width of a convex hull: the smallest extent along a facet
+/// normal (the least width of a polytope is attained at a facet normal or
+/// between two edges; this is an upper bound within the edge case). On a
+/// large hull the [`WIDTH_DIRECTIONS`] largest facets are tried.
 fn least_width(hull: &crate::object::Mesh) -> f64 {
-    (0..hull.faces.len())
+    let mut faces: Vec<usize> = (0..hull.faces.len()).collect();
+    if faces.len() > WIDTH_DIRECTIONS {
+        faces.sort_by(|&i, &j| hull.face_area(j).total_cmp(&hull.face_area(i)).then(i.cmp(&j)));
+        faces.truncate(WIDTH_DIRECTIONS);
+    }
+    faces
+        .into_iter()
         .map(|f| {
             let n = hull.face_normal(f);
             let (lo, hi) = hull.vertices.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
