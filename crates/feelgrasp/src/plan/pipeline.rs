@@ -118,7 +118,7 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
     let max_width = cfg.max_width.unwrap_or(span);
     let hull = convex_hull(&a.mesh)?;
     // The palm-pose stage's quick test needs only a sample of the hull.
-    let stride = hull.vertices.len().div_ceil(256).max(1);
+    let stride = hull.vertices.len().div_ceil(64).max(1);
     let hull_points: Vec<Vector3<f64>> = hull.vertices.iter().step_by(stride).copied().collect();
     let mut stages = Vec::new();
 

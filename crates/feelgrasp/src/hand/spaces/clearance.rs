@@ -36,7 +36,7 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use crate::hand::collision::{
+use crate::hand::collision::{links_penetrate, 
     link_separation, nv, prepare_links, pv, to_pose, LinkShape, Separation,
 };
 use crate::hand::error::{HandError, Result};
@@ -414,10 +414,8 @@ impl HandClearance {
             }
         }
         for &(a, b) in &self.pairs {
-            if let Some(sep) = link_separation(&poses[a], &self.shapes[a], &poses[b], &self.shapes[b])? {
-                if sep.signed_distance < -tolerance {
-                    return Ok(Some(PairClass::HandHand));
-                }
+            if links_penetrate(&poses[a], &self.shapes[a], &poses[b], &self.shapes[b], tolerance)? {
+                return Ok(Some(PairClass::HandHand));
             }
         }
         if let Some(mesh) = scene.object {

@@ -206,9 +206,9 @@ fn contact_with_mesh(pose: &Pose, s: &LinkShape, mesh: &MeshQuery) -> Result<Sep
 /// `tol` (the verdict of [`object_separation`] against `-tol`, found
 /// without measuring the distance): a capsule or ball of radius `r > tol`
 /// penetrates deeper than `tol` exactly when its core comes within `r -
-/// tol` of the surface or lies inside, so the shrunk shape is tested for
-/// intersection with the mesh (the tree visits only the triangles near
-/// it) and, when it meets none, one core point for being inside. Other
+/// tol` of the surface or lies inside, so the core's exact distance to
+/// the surface is compared with `r - tol` and, when it is farther, one
+/// core point is tested for being inside. Other
 /// shapes are measured when they meet the surface or lie inside.
 pub(crate) fn object_penetrates(
     w: &Isometry3<f64>,
@@ -222,18 +222,13 @@ pub(crate) fn object_penetrates(
             return exact();
         }
         let (a, b) = ((w * Point3::from(a)).coords, (w * Point3::from(b)).coords);
-        let shrunk = parry3d_f64::shape::Capsule::new(pv(&a), pv(&b), r - tol);
-        let meets = guarded("link-object intersection", || {
-            parry3d_f64::query::intersection_test(
-                &Pose::IDENTITY,
-                &shrunk,
-                &Pose::IDENTITY,
-                mesh.trimesh(),
-            )
-            .ok()
-            .map(|i| i.intersecting)
-        })?;
-        return Ok(meets || inside(mesh, &(0.5 * (a + b))));
+        // The core's exact distance to the surface (closed-form triangle
+        // distances down the mesh's tree).
+        let near = match crate::hand::segment_mesh::segment_mesh_closest(mesh, &a, &b) {
+            Some((p, q)) => (q - p).norm() < r - tol,
+            None => false,
+        };
+        return Ok(near || inside(mesh, &(0.5 * (a + b))));
     }
     let pose = to_pose(&(w * s.local));
     let meets = guarded("link-object intersection", || {
