@@ -20,7 +20,9 @@
 //! 1988), at the mid joints and at a quarter and three quarters of every
 //! range.
 
-use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{
+    DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
+};
 
 use super::touch::{Configuration, Touch};
 use crate::hand::model::{HandModel, Shape};
@@ -242,8 +244,18 @@ pub fn fit(
     };
     let mut poses = vec![Isometry3::identity(); hand.links.len()];
     let starts: [f64; 3] = [0.5, 0.25, 0.75];
-    for frac in starts {
-        let Some(x0) = start(&prob, frac, &limits, &mut poses) else {
+    let up = on_table.rotation.inverse() * Vector3::z();
+    let tries: Vec<(f64, bool)> = [(0.5, true), (0.3, true)]
+        .into_iter()
+        .chain(starts.iter().map(|&f| (f, false)))
+        .collect();
+    for (frac, above) in tries {
+        let x0 = if above {
+            start_from_above(&prob, frac, &limits, &up, &mut poses)
+        } else {
+            start(&prob, frac, &limits, &mut poses)
+        };
+        let Some(x0) = x0 else {
             continue;
         };
         // First with the pads pulled toward the normals (the basin), then
@@ -253,8 +265,19 @@ pub fn fit(
             continue;
         };
         prob.face = 0.0;
-        let Some(x) = solve(&prob, x1, &mut poses, FIT_TOLERANCE, 150) else {
-            continue;
+        let x = match solve(&prob, x1.clone(), &mut poses, FIT_TOLERANCE, 150) {
+            Some(x) => x,
+            None => {
+                // A cylinder that cannot stand square to its normal: meet
+                // the contacts exactly and let the tilt be judged.
+                prob.axis = 0.0;
+                let x = solve(&prob, x1, &mut poses, FIT_TOLERANCE, 150);
+                prob.axis = AXIS_WEIGHT;
+                match x {
+                    Some(x) => x,
+                    None => continue,
+                }
+            }
         };
         let conf = configuration(&prob, &x, &mut poses);
         if faces(&prob, &x, &mut poses) && conf.normal_error <= super::search::GENERIC_NORMAL_TOLERANCE {
@@ -292,6 +315,57 @@ pub fn fit(
         }
     }
     None
+}
+
+/// A start with the palm above the contacts facing down (the table's up
+/// `up`, object frame), turned about the vertical so that the pads (at
+/// `frac` of every joint range), seen from above, best match the contacts
+/// (Kabsch's fit in the plane), 3 cm above the highest contact.
+fn start_from_above(
+    prob: &Problem,
+    frac: f64,
+    limits: &[(f64, f64)],
+    up: &Vector3<f64>,
+    poses: &mut [Isometry3<f64>],
+) -> Option<State> {
+    let q0: Vec<f64> = limits.iter().map(|(lo, hi)| lo + frac * (hi - lo)).collect();
+    prob.hand.link_poses_into(&q0, poses);
+    let s0: Vec<f64> = prob.touch.iter().map(|t| 0.5 * (t.s_range.0 + t.s_range.1)).collect();
+    let (e1, e2) = super::candidates::perpendiculars(up);
+    // Palm-frame pad places, mirrored (the palm's z points down, so its
+    // x-y plane seen from above is mirrored), and the contacts in (e1, e2).
+    let a: Vec<[f64; 2]> = prob
+        .touch
+        .iter()
+        .zip(&s0)
+        .map(|(t, s)| {
+            let p = poses[t.link] * Point3::from(t.a + (t.b - t.a) * *s);
+            [p.x, -p.y]
+        })
+        .collect();
+    let b: Vec<[f64; 2]> = prob.points.iter().map(|p| [p.dot(&e1), p.dot(&e2)]).collect();
+    let n = a.len() as f64;
+    let ca = a.iter().fold([0.0, 0.0], |m, v| [m[0] + v[0] / n, m[1] + v[1] / n]);
+    let cb = b.iter().fold([0.0, 0.0], |m, v| [m[0] + v[0] / n, m[1] + v[1] / n]);
+    let (mut sc, mut ss) = (0.0, 0.0);
+    for (p, q) in a.iter().zip(&b) {
+        let (u, v) = ([p[0] - ca[0], p[1] - ca[1]], [q[0] - cb[0], q[1] - cb[1]]);
+        sc += u[0] * v[0] + u[1] * v[1];
+        ss += u[0] * v[1] - u[1] * v[0];
+    }
+    let th = ss.atan2(sc);
+    let (sn, cs) = th.sin_cos();
+    let x = e1 * cs + e2 * sn;
+    let z = -up;
+    let y = z.cross(&x);
+    let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]));
+    let t2 = [cb[0] - (cs * ca[0] - sn * ca[1]), cb[1] - (sn * ca[0] + cs * ca[1])];
+    let top = prob.points.iter().map(|p| p.dot(up)).fold(f64::NEG_INFINITY, f64::max);
+    let pos = e1 * t2[0] + e2 * t2[1] + up * (top + 0.03);
+    if !pos.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    Some(State { rot, pos, q: q0, s: s0 })
 }
 
 /// The start at `frac` of every joint range: the joints there, the feet
