@@ -20,13 +20,26 @@ fn bench(c: &mut Criterion) {
     let pamh = Pamh::builtin();
     let mut g = c.benchmark_group("plan");
     g.sample_size(10);
-    for (name, oversample) in [("sphere_20480_hold_top5", 8usize), ("sphere_20480_hold_exhaustive", 0)] {
+    for (name, oversample) in [
+        ("sphere_20480_hold_top5", 8usize),
+        ("sphere_20480_hold_exhaustive", 0),
+    ] {
         let mut cfg = PlanConfig::new(Goal::Hold);
         cfg.oversample = oversample;
         let p = plan(&object, Gripper::Pamh(&pamh), &cfg).unwrap();
-        let grasps = p.report.stages.iter().find(|s| s.name == "forces").map_or(0, |s| s.output);
-        eprintln!("{name}: {} grasps returned, {grasps} complete checked grasps", p.grasps.len());
-        g.bench_function(name, |b| b.iter(|| plan(&object, Gripper::Pamh(&pamh), &cfg).unwrap()));
+        let grasps = p
+            .report
+            .stages
+            .iter()
+            .find(|s| s.name == "forces")
+            .map_or(0, |s| s.output);
+        eprintln!(
+            "{name}: {} grasps returned, {grasps} complete checked grasps",
+            p.grasps.len()
+        );
+        g.bench_function(name, |b| {
+            b.iter(|| plan(&object, Gripper::Pamh(&pamh), &cfg).unwrap())
+        });
     }
     g.finish();
 }

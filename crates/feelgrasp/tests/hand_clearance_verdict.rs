@@ -21,9 +21,21 @@ fn agree(mesh: &Mesh, centre: Vector3<f64>, seed: u64) {
     let limits = hand.limits();
     let (mut clear_n, mut blocked_n) = (0, 0);
     for _ in 0..300 {
-        let q: Vec<f64> = limits.iter().map(|(lo, hi)| rng.gen_range(*lo..=*hi)).collect();
-        let axis = Vector3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0));
-        let at = centre + Vector3::new(rng.gen_range(-0.08..0.08), rng.gen_range(-0.08..0.08), rng.gen_range(0.0..0.12));
+        let q: Vec<f64> = limits
+            .iter()
+            .map(|(lo, hi)| rng.gen_range(*lo..=*hi))
+            .collect();
+        let axis = Vector3::new(
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+        );
+        let at = centre
+            + Vector3::new(
+                rng.gen_range(-0.08..0.08),
+                rng.gen_range(-0.08..0.08),
+                rng.gen_range(0.0..0.12),
+            );
         let palm = Isometry3::new(at, axis * 2.0);
         let scene = Scene {
             palm_pose: palm,
@@ -32,11 +44,18 @@ fn agree(mesh: &Mesh, centre: Vector3<f64>, seed: u64) {
         };
         let full = clear.check(&q, &scene, PLANNER_TOLERANCE).unwrap();
         let verdict = clear.verdict(&q, &scene, PLANNER_TOLERANCE).unwrap();
-        let worst = full.worst().map(|w| w.signed_distance()).unwrap_or(f64::INFINITY);
+        let worst = full
+            .worst()
+            .map(|w| w.signed_distance())
+            .unwrap_or(f64::INFINITY);
         if (worst + PLANNER_TOLERANCE).abs() < 1e-6 {
             continue; // on the threshold: either answer is right
         }
-        assert_eq!(verdict.is_none(), full.is_clear(), "worst {worst} verdict {verdict:?}");
+        assert_eq!(
+            verdict.is_none(),
+            full.is_clear(),
+            "worst {worst} verdict {verdict:?}"
+        );
         if let Some(class) = verdict {
             // The class named has a penetration beyond the tolerance.
             let s = full.smallest(class).unwrap().signed_distance();
@@ -47,12 +66,19 @@ fn agree(mesh: &Mesh, centre: Vector3<f64>, seed: u64) {
         }
     }
     // Both answers occur, so the comparison means something.
-    assert!(clear_n > 10 && blocked_n > 10, "clear {clear_n}, blocked {blocked_n}");
+    assert!(
+        clear_n > 10 && blocked_n > 10,
+        "clear {clear_n}, blocked {blocked_n}"
+    );
 }
 
 #[test]
 fn the_verdict_agrees_with_the_full_check_about_a_sphere() {
-    agree(&primitives::icosphere(0.04, 3).unwrap(), Vector3::zeros(), 1);
+    agree(
+        &primitives::icosphere(0.04, 3).unwrap(),
+        Vector3::zeros(),
+        1,
+    );
 }
 
 #[test]

@@ -34,12 +34,21 @@ fn surface_points(s: &Shape) -> Vec<Vector3<f64>> {
     if let Shape::Hull { vertices, .. } = s {
         return vertices.clone();
     }
-    if !matches!(s, Shape::Capsule { .. } | Shape::Cylinder { .. } | Shape::Sphere { .. }) {
+    if !matches!(
+        s,
+        Shape::Capsule { .. } | Shape::Cylinder { .. } | Shape::Sphere { .. }
+    ) {
         return Vec::new();
     }
-    let Some((a, b, r)) = s.core() else { return Vec::new() };
+    let Some((a, b, r)) = s.core() else {
+        return Vec::new();
+    };
     let axis = (b - a).try_normalize(1e-12).unwrap_or(Vector3::z());
-    let e = if axis.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let e = if axis.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
     let u = axis.cross(&e).normalize();
     let v = axis.cross(&u);
     let mut out = Vec::new();
@@ -78,7 +87,11 @@ fn check_plan(p: &Plan, a: &Analysis, hand: &HandModel) {
             let local = Vector3::from(c.link_point);
             let x = palm * links[l] * Point3::from(local);
             let d = (x.coords - Vector3::from(c.point)).norm();
-            assert!(d <= 1e-3, "{}: touching point {d} m from its contact", c.link);
+            assert!(
+                d <= 1e-3,
+                "{}: touching point {d} m from its contact",
+                c.link
+            );
         }
         for (l, link) in hand.links.iter().enumerate() {
             for s in &link.shapes {
@@ -122,8 +135,14 @@ fn small_sphere_box_and_cylinder_get_grasps_for_every_goal() {
     // plastic-like density.
     let objects = [
         ("sphere", primitives::icosphere(0.03, 3).unwrap()),
-        ("cube", primitives::box_mesh(Vector3::new(0.05, 0.05, 0.05), 5).unwrap()),
-        ("cylinder", primitives::cylinder(0.025, 0.07, 48, 6).unwrap()),
+        (
+            "cube",
+            primitives::box_mesh(Vector3::new(0.05, 0.05, 0.05), 5).unwrap(),
+        ),
+        (
+            "cylinder",
+            primitives::cylinder(0.025, 0.07, 48, 6).unwrap(),
+        ),
     ];
     for (name, mesh) in objects {
         let a = analysed(mesh, 400.0);
@@ -137,7 +156,10 @@ fn small_sphere_box_and_cylinder_get_grasps_for_every_goal() {
             // Every stage lets through at most what came in, bar the
             // stages whose units change.
             for s in &p.report.stages {
-                if !matches!(s.name, "thirds" | "assignment" | "palm pose" | "inverse kinematics") {
+                if !matches!(
+                    s.name,
+                    "thirds" | "assignment" | "palm pose" | "inverse kinematics"
+                ) {
                     assert!(s.output <= s.input, "{name} {goal}: stage {}", s.name);
                 }
             }
@@ -154,14 +176,20 @@ fn torus_never_at_its_centre_of_gravity_and_held_round_the_tube() {
     for g in &p.grasps {
         for c in &g.contacts {
             let d = (Vector3::from(c.point) - a.center_of_mass).norm();
-            assert!(d >= big - small - 1e-3, "a contact {d} m from the centre of gravity");
+            assert!(
+                d >= big - small - 1e-3,
+                "a contact {d} m from the centre of gravity"
+            );
         }
         // The opposed pair straddles the tube: its midpoint near the tube's core circle.
         let (f1, f2) = (&g.contacts[0], &g.contacts[1]);
         let mid = 0.5 * (Vector3::from(f1.point) + Vector3::from(f2.point));
         let ring = (mid.x * mid.x + mid.y * mid.y).sqrt();
         let to_core = ((ring - big).powi(2) + mid.z.powi(2)).sqrt();
-        assert!(to_core < small, "the pair's midpoint is {to_core} m from the tube's core");
+        assert!(
+            to_core < small,
+            "the pair's midpoint is {to_core} m from the tube's core"
+        );
     }
 }
 
@@ -172,7 +200,8 @@ fn the_vase_is_felt_at_its_neck() {
     let neck = a.necks.first().expect("the vase has a neck").centre;
     let p = pamh_plan(&a, Goal::Feel, |_| {});
     let best = p.grasps.first().expect("the vase gets a grasp");
-    let pair = 0.5 * (Vector3::from(best.contacts[0].point) + Vector3::from(best.contacts[1].point));
+    let pair =
+        0.5 * (Vector3::from(best.contacts[0].point) + Vector3::from(best.contacts[1].point));
     assert!(
         (pair.z - neck.z).abs() < 0.015,
         "the best pair is at z = {}, the neck at {}",
@@ -184,12 +213,18 @@ fn the_vase_is_felt_at_its_neck() {
 #[test]
 fn too_big_or_too_heavy_gives_an_empty_plan_naming_the_object_stage() {
     // 0.54 kg: within the payload, too wide for the hand.
-    let big = analysed(primitives::box_mesh(Vector3::new(0.3, 0.3, 0.3), 2).unwrap(), 20.0);
+    let big = analysed(
+        primitives::box_mesh(Vector3::new(0.3, 0.3, 0.3), 2).unwrap(),
+        20.0,
+    );
     let p = pamh_plan(&big, Goal::Hold, |_| {});
     assert!(p.grasps.is_empty());
     let why = p.report.empty_because.unwrap();
     assert!(why.contains("`object`") && why.contains("span"), "{why}");
-    let heavy = analysed(primitives::icosphere(0.03, 3).unwrap(), 5.0 / (4.0 / 3.0 * std::f64::consts::PI * 0.03f64.powi(3)));
+    let heavy = analysed(
+        primitives::icosphere(0.03, 3).unwrap(),
+        5.0 / (4.0 / 3.0 * std::f64::consts::PI * 0.03f64.powi(3)),
+    );
     let p = pamh_plan(&heavy, Goal::Hold, |_| {});
     assert!(p.grasps.is_empty());
     let why = p.report.empty_because.unwrap();
@@ -200,7 +235,9 @@ fn too_big_or_too_heavy_gives_an_empty_plan_naming_the_object_stage() {
 fn the_mug_handed_over_keeps_its_handle_free() {
     let d = builtins::density("mug").unwrap();
     let a = analysed(builtins::builtin("mug").unwrap(), d);
-    let p = pamh_plan(&a, Goal::Manipulate, |c| c.keep_free = Some(FreeRegion::Handle));
+    let p = pamh_plan(&a, Goal::Manipulate, |c| {
+        c.keep_free = Some(FreeRegion::Handle)
+    });
     assert!(!p.grasps.is_empty(), "{:?}", p.report.empty_because);
     // The handle lies beyond the cup's outer radius (0.035 m) on +x.
     for g in &p.grasps {
@@ -214,7 +251,10 @@ fn the_mug_handed_over_keeps_its_handle_free() {
 fn same_seed_same_plan_on_one_thread_or_two() {
     let a = analysed(primitives::icosphere(0.03, 3).unwrap(), 400.0);
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| serde_json::to_string(&pamh_plan(&a, Goal::Hold, |_| {})).unwrap())
     };
     let one = run(1);

@@ -59,7 +59,11 @@ pub fn touchers(hand: &HandModel) -> Vec<Vec<Toucher>> {
         for s in &hand.links[pad.link].shapes {
             let (cylinder, core) = match s {
                 Shape::Capsule { .. } => (false, s.core()),
-                Shape::Cylinder { pose, half_length, radius } => (
+                Shape::Cylinder {
+                    pose,
+                    half_length,
+                    radius,
+                } => (
                     true,
                     Some((
                         (pose * Point3::new(0.0, 0.0, -half_length)).coords,
@@ -152,7 +156,11 @@ impl Problem<'_> {
             let world = x.rot * (lp * Point3::from(foot)).coords + x.pos + m * t.radius;
             let miss = world - self.points[k];
             out.extend_from_slice(&[miss.x, miss.y, miss.z]);
-            out.push(if t.cylinder { self.axis * axis.dot(&n) } else { 0.0 });
+            out.push(if t.cylinder {
+                self.axis * axis.dot(&n)
+            } else {
+                0.0
+            });
             let pad = rot * t.normal;
             // The pad normal's miss, square to the core (turning about the
             // core is free for a round link).
@@ -191,7 +199,13 @@ fn cost(r: &[f64]) -> f64 {
 
 /// The rotation `R` minimising `sum w |R a - b|^2` over point pairs
 /// (centred) and direction pairs.
-pub(crate) fn kabsch(a: &[Vector3<f64>], b: &[Vector3<f64>], da: &[Vector3<f64>], db: &[Vector3<f64>], scale: f64) -> (Rotation3<f64>, Vector3<f64>) {
+pub(crate) fn kabsch(
+    a: &[Vector3<f64>],
+    b: &[Vector3<f64>],
+    da: &[Vector3<f64>],
+    db: &[Vector3<f64>],
+    scale: f64,
+) -> (Rotation3<f64>, Vector3<f64>) {
     let ca = a.iter().sum::<Vector3<f64>>() / a.len() as f64;
     let cb = b.iter().sum::<Vector3<f64>>() / b.len() as f64;
     let mut h = Matrix3::zeros();
@@ -280,7 +294,9 @@ pub fn fit(
             }
         };
         let conf = configuration(&prob, &x, &mut poses);
-        if faces(&prob, &x, &mut poses) && conf.normal_error <= super::search::GENERIC_NORMAL_TOLERANCE {
+        if faces(&prob, &x, &mut poses)
+            && conf.normal_error <= super::search::GENERIC_NORMAL_TOLERANCE
+        {
             return Some(conf);
         }
     }
@@ -301,13 +317,17 @@ pub fn fit(
             ..prob
         };
         for frac in starts {
-            let Some(x1) = start(&rim, frac, &limits, &mut poses).and_then(|x0| solve(&rim, x0, &mut poses, f64::INFINITY, 60)) else {
+            let Some(x1) = start(&rim, frac, &limits, &mut poses)
+                .and_then(|x0| solve(&rim, x0, &mut poses, f64::INFINITY, 60))
+            else {
                 continue;
             };
             rim.face = 0.0;
             if let Some(x) = solve(&rim, x1, &mut poses, FIT_TOLERANCE, 150) {
                 let conf = configuration(&rim, &x, &mut poses);
-                if faces(&rim, &x, &mut poses) && conf.normal_error <= super::search::GENERIC_NORMAL_TOLERANCE {
+                if faces(&rim, &x, &mut poses)
+                    && conf.normal_error <= super::search::GENERIC_NORMAL_TOLERANCE
+                {
                     return Some(conf);
                 }
             }
@@ -328,9 +348,16 @@ fn start_from_above(
     up: &Vector3<f64>,
     poses: &mut [Isometry3<f64>],
 ) -> Option<State> {
-    let q0: Vec<f64> = limits.iter().map(|(lo, hi)| lo + frac * (hi - lo)).collect();
+    let q0: Vec<f64> = limits
+        .iter()
+        .map(|(lo, hi)| lo + frac * (hi - lo))
+        .collect();
     prob.hand.link_poses_into(&q0, poses);
-    let s0: Vec<f64> = prob.touch.iter().map(|t| 0.5 * (t.s_range.0 + t.s_range.1)).collect();
+    let s0: Vec<f64> = prob
+        .touch
+        .iter()
+        .map(|t| 0.5 * (t.s_range.0 + t.s_range.1))
+        .collect();
     let (e1, e2) = super::candidates::perpendiculars(up);
     // Palm-frame pad places, mirrored (the palm's z points down, so its
     // x-y plane seen from above is mirrored), and the contacts in (e1, e2).
@@ -343,10 +370,18 @@ fn start_from_above(
             [p.x, -p.y]
         })
         .collect();
-    let b: Vec<[f64; 2]> = prob.points.iter().map(|p| [p.dot(&e1), p.dot(&e2)]).collect();
+    let b: Vec<[f64; 2]> = prob
+        .points
+        .iter()
+        .map(|p| [p.dot(&e1), p.dot(&e2)])
+        .collect();
     let n = a.len() as f64;
-    let ca = a.iter().fold([0.0, 0.0], |m, v| [m[0] + v[0] / n, m[1] + v[1] / n]);
-    let cb = b.iter().fold([0.0, 0.0], |m, v| [m[0] + v[0] / n, m[1] + v[1] / n]);
+    let ca = a
+        .iter()
+        .fold([0.0, 0.0], |m, v| [m[0] + v[0] / n, m[1] + v[1] / n]);
+    let cb = b
+        .iter()
+        .fold([0.0, 0.0], |m, v| [m[0] + v[0] / n, m[1] + v[1] / n]);
     let (mut sc, mut ss) = (0.0, 0.0);
     for (p, q) in a.iter().zip(&b) {
         let (u, v) = ([p[0] - ca[0], p[1] - ca[1]], [q[0] - cb[0], q[1] - cb[1]]);
@@ -359,30 +394,63 @@ fn start_from_above(
     let z = -up;
     let y = z.cross(&x);
     let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]));
-    let t2 = [cb[0] - (cs * ca[0] - sn * ca[1]), cb[1] - (sn * ca[0] + cs * ca[1])];
-    let top = prob.points.iter().map(|p| p.dot(up)).fold(f64::NEG_INFINITY, f64::max);
+    let t2 = [
+        cb[0] - (cs * ca[0] - sn * ca[1]),
+        cb[1] - (sn * ca[0] + cs * ca[1]),
+    ];
+    let top = prob
+        .points
+        .iter()
+        .map(|p| p.dot(up))
+        .fold(f64::NEG_INFINITY, f64::max);
     let pos = e1 * t2[0] + e2 * t2[1] + up * (top + 0.03);
     if !pos.iter().all(|v| v.is_finite()) {
         return None;
     }
-    Some(State { rot, pos, q: q0, s: s0 })
+    Some(State {
+        rot,
+        pos,
+        q: q0,
+        s: s0,
+    })
 }
 
 /// The start at `frac` of every joint range: the joints there, the feet
 /// mid-pad and the palm pose of Kabsch's fit of pads to contacts.
-fn start(prob: &Problem, frac: f64, limits: &[(f64, f64)], poses: &mut [Isometry3<f64>]) -> Option<State> {
-    let q0: Vec<f64> = limits.iter().map(|(lo, hi)| lo + frac * (hi - lo)).collect();
+fn start(
+    prob: &Problem,
+    frac: f64,
+    limits: &[(f64, f64)],
+    poses: &mut [Isometry3<f64>],
+) -> Option<State> {
+    let q0: Vec<f64> = limits
+        .iter()
+        .map(|(lo, hi)| lo + frac * (hi - lo))
+        .collect();
     prob.hand.link_poses_into(&q0, poses);
-    let s0: Vec<f64> = prob.touch.iter().map(|t| 0.5 * (t.s_range.0 + t.s_range.1)).collect();
+    let s0: Vec<f64> = prob
+        .touch
+        .iter()
+        .map(|t| 0.5 * (t.s_range.0 + t.s_range.1))
+        .collect();
     let pads: Vec<Vector3<f64>> = prob
         .touch
         .iter()
         .zip(&s0)
         .map(|(t, s)| (poses[t.link] * Point3::from(t.a + (t.b - t.a) * *s)).coords)
         .collect();
-    let dirs: Vec<Vector3<f64>> = prob.touch.iter().map(|t| poses[t.link].rotation * t.normal).collect();
+    let dirs: Vec<Vector3<f64>> = prob
+        .touch
+        .iter()
+        .map(|t| poses[t.link].rotation * t.normal)
+        .collect();
     let (rot, pos) = kabsch(&pads, &prob.feet, &dirs, &prob.normals, 0.03);
-    Some(State { rot, pos, q: q0, s: s0 })
+    Some(State {
+        rot,
+        pos,
+        q: q0,
+        s: s0,
+    })
 }
 
 /// The outward normal of a toucher's surface where it meets a contact of

@@ -30,8 +30,7 @@ pub fn built_in_contacts(hand: &HandModel, seed: u64) -> Result<Vec<(String, Str
     };
     let colliding = |q: &[f64]| -> Result<Vec<(String, String)>> {
         let r = clear.check(q, &scene, PLANNER_TOLERANCE)?;
-        Ok(r
-            .hand
+        Ok(r.hand
             .iter()
             .filter(|p| p.signed_distance() < -PLANNER_TOLERANCE)
             .map(|p| (p.link.to_string(), p.other.to_string()))
@@ -45,7 +44,10 @@ pub fn built_in_contacts(hand: &HandModel, seed: u64) -> Result<Vec<(String, Str
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let limits = hand.limits();
     for _ in 0..SAMPLES {
-        let q: Vec<f64> = limits.iter().map(|(lo, hi)| rng.gen_range(*lo..=*hi)).collect();
+        let q: Vec<f64> = limits
+            .iter()
+            .map(|(lo, hi)| rng.gen_range(*lo..=*hi))
+            .collect();
         let now = colliding(&q)?;
         for (k, pair) in at_mid.iter().enumerate() {
             if now.contains(pair) {

@@ -12,11 +12,16 @@ use crate::hand::model::HandModel;
 /// Joint values per free joint of a finger's chain in the grid.
 const GRID: usize = 6;
 
+/// A pad's foot, its outward normal and its radius (palm frame).
+type PadSample = (Vector3<f64>, Vector3<f64>, f64);
+
 /// Feet and pad normals of finger `f`'s touchers over the joint grid (palm frame).
-fn samples(hand: &HandModel, touch: &[Toucher], f: usize) -> Vec<(Vector3<f64>, Vector3<f64>, f64)> {
+fn samples(hand: &HandModel, touch: &[Toucher], f: usize) -> Vec<PadSample> {
     let limits = hand.limits();
     let mut out = Vec::new();
-    let Some(last) = touch.first() else { return out };
+    let Some(last) = touch.first() else {
+        return out;
+    };
     let dofs = hand.chain_dofs(last.link);
     let total = GRID.pow(dofs.len() as u32);
     let mut poses = vec![Isometry3::identity(); hand.links.len()];
@@ -44,7 +49,7 @@ fn samples(hand: &HandModel, touch: &[Toucher], f: usize) -> Vec<(Vector3<f64>, 
 /// other (each pad normal within 60 degrees of the line to the other),
 /// surface to surface, over every pair of fingers.
 pub fn hand_span(hand: &HandModel, touch: &[Vec<Toucher>]) -> f64 {
-    let per: Vec<Vec<(Vector3<f64>, Vector3<f64>, f64)>> = (0..hand.fingers.len())
+    let per: Vec<Vec<PadSample>> = (0..hand.fingers.len())
         .map(|f| samples(hand, &touch[f], f))
         .collect();
     let mut best = 0.0f64;

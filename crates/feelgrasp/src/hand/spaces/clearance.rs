@@ -36,8 +36,8 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use crate::hand::collision::{links_penetrate, 
-    link_separation, nv, prepare_links, pv, to_pose, LinkShape, Separation,
+use crate::hand::collision::{
+    link_separation, links_penetrate, nv, prepare_links, pv, to_pose, LinkShape, Separation,
 };
 use crate::hand::error::{HandError, Result};
 use crate::hand::link_object::{object_penetrates, object_separation};
@@ -414,7 +414,13 @@ impl HandClearance {
             }
         }
         for &(a, b) in &self.pairs {
-            if links_penetrate(&poses[a], &self.shapes[a], &poses[b], &self.shapes[b], tolerance)? {
+            if links_penetrate(
+                &poses[a],
+                &self.shapes[a],
+                &poses[b],
+                &self.shapes[b],
+                tolerance,
+            )? {
                 return Ok(Some(PairClass::HandHand));
             }
         }

@@ -482,7 +482,12 @@ pub(crate) fn links_penetrate(
     };
     for x in a {
         for y in b {
-            let hit = match (x.core.is_some(), y.core.is_some(), shrunk(wa, x), shrunk(wb, y)) {
+            let hit = match (
+                x.core.is_some(),
+                y.core.is_some(),
+                shrunk(wa, x),
+                shrunk(wb, y),
+            ) {
                 (true, true, _, _) => shape_separation(wa, x, wb, y)?.signed_distance < -tol,
                 (true, false, Some(cap), _) => intersects(&cap, &to_pose(&(wb * y.local)), y)?,
                 (false, true, _, Some(cap)) => intersects(&cap, &to_pose(&(wa * x.local)), x)?,
