@@ -44,6 +44,7 @@ mod build;
 pub mod candidates;
 pub mod config;
 pub mod error;
+mod fit_starts;
 pub mod grasp_check;
 pub mod palm_fit;
 pub mod palm_pamh;

@@ -21,9 +21,10 @@
 //! range.
 
 use nalgebra::{
-    DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
+    DMatrix, DVector, Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
 };
 
+use super::fit_starts::{start, start_from_above};
 use super::touch::{Configuration, Touch};
 use crate::hand::model::{HandModel, Shape};
 
@@ -113,33 +114,33 @@ const TABLE_MARGIN: f64 = 0.002;
 /// Position residual accepted (m).
 pub const FIT_TOLERANCE: f64 = 1e-5;
 
-struct Problem<'a> {
-    hand: &'a HandModel,
+pub(crate) struct Problem<'a> {
+    pub(crate) hand: &'a HandModel,
     /// Weight of the pad-normal pull: on while finding the basin, off to
     /// meet the contacts exactly.
-    face: f64,
+    pub(crate) face: f64,
     /// Weight of a cylinder's `axis . n` pull (on, then off, as `face`).
-    axis: f64,
+    pub(crate) axis: f64,
     /// The contact points.
-    points: Vec<Vector3<f64>>,
+    pub(crate) points: Vec<Vector3<f64>>,
     /// Object frame to table frame.
-    table: Isometry3<f64>,
+    pub(crate) table: Isometry3<f64>,
     /// Core ends and radii of every link's round shapes (link frame), for
     /// the table term.
-    cores: Vec<(usize, Vector3<f64>, f64)>,
-    touch: Vec<&'a Toucher>,
-    feet: Vec<Vector3<f64>>,
-    normals: Vec<Vector3<f64>>,
-    limits: Vec<(f64, f64)>,
+    pub(crate) cores: Vec<(usize, Vector3<f64>, f64)>,
+    pub(crate) touch: Vec<&'a Toucher>,
+    pub(crate) feet: Vec<Vector3<f64>>,
+    pub(crate) normals: Vec<Vector3<f64>>,
+    pub(crate) limits: Vec<(f64, f64)>,
 }
 
 /// The state: palm rotation and position, joints, foot places.
 #[derive(Clone)]
-struct State {
-    rot: Rotation3<f64>,
-    pos: Vector3<f64>,
-    q: Vec<f64>,
-    s: Vec<f64>,
+pub(crate) struct State {
+    pub(crate) rot: Rotation3<f64>,
+    pub(crate) pos: Vector3<f64>,
+    pub(crate) q: Vec<f64>,
+    pub(crate) s: Vec<f64>,
 }
 
 impl Problem<'_> {
@@ -195,37 +196,6 @@ impl Problem<'_> {
 
 fn cost(r: &[f64]) -> f64 {
     r.iter().map(|v| v * v).sum()
-}
-
-/// The rotation `R` minimising `sum w |R a - b|^2` over point pairs
-/// (centred) and direction pairs.
-pub(crate) fn kabsch(
-    a: &[Vector3<f64>],
-    b: &[Vector3<f64>],
-    da: &[Vector3<f64>],
-    db: &[Vector3<f64>],
-    scale: f64,
-) -> (Rotation3<f64>, Vector3<f64>) {
-    let ca = a.iter().sum::<Vector3<f64>>() / a.len() as f64;
-    let cb = b.iter().sum::<Vector3<f64>>() / b.len() as f64;
-    let mut h = Matrix3::zeros();
-    for (p, q) in a.iter().zip(b) {
-        h += (p - ca) * (q - cb).transpose();
-    }
-    for (p, q) in da.iter().zip(db) {
-        h += p * q.transpose() * (scale * scale);
-    }
-    let svd = h.svd(true, true);
-    let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
-        return (Rotation3::identity(), cb - ca);
-    };
-    let v = vt.transpose();
-    let mut d = Matrix3::identity();
-    if (v * u.transpose()).determinant() < 0.0 {
-        d[(2, 2)] = -1.0;
-    }
-    let r = Rotation3::from_matrix_unchecked(v * d * u.transpose());
-    (r, cb - r * ca)
 }
 
 /// Fits palm pose and joints so that each finger's toucher touches its
@@ -335,122 +305,6 @@ pub fn fit(
         }
     }
     None
-}
-
-/// A start with the palm above the contacts facing down (the table's up
-/// `up`, object frame), turned about the vertical so that the pads (at
-/// `frac` of every joint range), seen from above, best match the contacts
-/// (Kabsch's fit in the plane), 3 cm above the highest contact.
-fn start_from_above(
-    prob: &Problem,
-    frac: f64,
-    limits: &[(f64, f64)],
-    up: &Vector3<f64>,
-    poses: &mut [Isometry3<f64>],
-) -> Option<State> {
-    let q0: Vec<f64> = limits
-        .iter()
-        .map(|(lo, hi)| lo + frac * (hi - lo))
-        .collect();
-    prob.hand.link_poses_into(&q0, poses);
-    let s0: Vec<f64> = prob
-        .touch
-        .iter()
-        .map(|t| 0.5 * (t.s_range.0 + t.s_range.1))
-        .collect();
-    let (e1, e2) = super::candidates::perpendiculars(up);
-    // Palm-frame pad places, mirrored (the palm's z points down, so its
-    // x-y plane seen from above is mirrored), and the contacts in (e1, e2).
-    let a: Vec<[f64; 2]> = prob
-        .touch
-        .iter()
-        .zip(&s0)
-        .map(|(t, s)| {
-            let p = poses[t.link] * Point3::from(t.a + (t.b - t.a) * *s);
-            [p.x, -p.y]
-        })
-        .collect();
-    let b: Vec<[f64; 2]> = prob
-        .points
-        .iter()
-        .map(|p| [p.dot(&e1), p.dot(&e2)])
-        .collect();
-    let n = a.len() as f64;
-    let ca = a
-        .iter()
-        .fold([0.0, 0.0], |m, v| [m[0] + v[0] / n, m[1] + v[1] / n]);
-    let cb = b
-        .iter()
-        .fold([0.0, 0.0], |m, v| [m[0] + v[0] / n, m[1] + v[1] / n]);
-    let (mut sc, mut ss) = (0.0, 0.0);
-    for (p, q) in a.iter().zip(&b) {
-        let (u, v) = ([p[0] - ca[0], p[1] - ca[1]], [q[0] - cb[0], q[1] - cb[1]]);
-        sc += u[0] * v[0] + u[1] * v[1];
-        ss += u[0] * v[1] - u[1] * v[0];
-    }
-    let th = ss.atan2(sc);
-    let (sn, cs) = th.sin_cos();
-    let x = e1 * cs + e2 * sn;
-    let z = -up;
-    let y = z.cross(&x);
-    let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]));
-    let t2 = [
-        cb[0] - (cs * ca[0] - sn * ca[1]),
-        cb[1] - (sn * ca[0] + cs * ca[1]),
-    ];
-    let top = prob
-        .points
-        .iter()
-        .map(|p| p.dot(up))
-        .fold(f64::NEG_INFINITY, f64::max);
-    let pos = e1 * t2[0] + e2 * t2[1] + up * (top + 0.03);
-    if !pos.iter().all(|v| v.is_finite()) {
-        return None;
-    }
-    Some(State {
-        rot,
-        pos,
-        q: q0,
-        s: s0,
-    })
-}
-
-/// The start at `frac` of every joint range: the joints there, the feet
-/// mid-pad and the palm pose of Kabsch's fit of pads to contacts.
-fn start(
-    prob: &Problem,
-    frac: f64,
-    limits: &[(f64, f64)],
-    poses: &mut [Isometry3<f64>],
-) -> Option<State> {
-    let q0: Vec<f64> = limits
-        .iter()
-        .map(|(lo, hi)| lo + frac * (hi - lo))
-        .collect();
-    prob.hand.link_poses_into(&q0, poses);
-    let s0: Vec<f64> = prob
-        .touch
-        .iter()
-        .map(|t| 0.5 * (t.s_range.0 + t.s_range.1))
-        .collect();
-    let pads: Vec<Vector3<f64>> = prob
-        .touch
-        .iter()
-        .zip(&s0)
-        .map(|(t, s)| (poses[t.link] * Point3::from(t.a + (t.b - t.a) * *s)).coords)
-        .collect();
-    let dirs: Vec<Vector3<f64>> = prob
-        .touch
-        .iter()
-        .map(|t| poses[t.link].rotation * t.normal)
-        .collect();
-    let (rot, pos) = kabsch(&pads, &prob.feet, &dirs, &prob.normals, 0.03);
-    Some(State {
-        rot,
-        pos,
-        q: q0,
-        s: s0,
-    })
 }
 
 /// The outward normal of a toucher's surface where it meets a contact of

@@ -11,11 +11,12 @@ use rayon::prelude::*;
 use super::candidates::Candidate;
 use super::config::PlanConfig;
 use super::error::Result;
+use super::fit_starts::kabsch;
 use super::grasp_check::{
     clearance_fault, collision_space_pairs, forces, in_workspace, load_cases, ForceOutcome,
     ForceSetting, LoadCase,
 };
-use super::palm_fit::{fit, kabsch, Toucher};
+use super::palm_fit::{fit, Toucher};
 use super::palm_pamh::{palm_poses, touch_at};
 use super::ranking::ScoreTerms;
 use super::report::{Reason, ReasonCounts, StageReport};

@@ -37,11 +37,12 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::hand::collision::{
-    link_separation, links_penetrate, nv, prepare_links, pv, to_pose, LinkShape, Separation,
+    link_separation, nv, prepare_links, pv, to_pose, LinkShape, Separation,
 };
 use crate::hand::error::{HandError, Result};
 use crate::hand::link_object::{object_penetrates, object_separation};
 use crate::hand::model::HandModel;
+use crate::hand::penetration::links_penetrate;
 use crate::object::queries::MeshQuery;
 
 /// The clearance tolerance the planner uses (m): a penetration up to this

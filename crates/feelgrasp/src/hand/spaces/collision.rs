@@ -461,55 +461,6 @@ pub(crate) fn link_separation(
     Ok(best)
 }
 
-/// Whether any shape of one link penetrates any shape of another by more
-/// than `tol` (the verdict of [`link_separation`] against `-tol`): capsule
-/// and ball pairs by their cores' distance; a capsule or ball of radius
-/// `r > tol` against another shape by parry's intersection test with the
-/// core's capsule of radius `r - tol` (the penetration depth exceeds `tol`
-/// exactly when that capsule meets the solid); other pairs measured.
-pub(crate) fn links_penetrate(
-    wa: &Isometry3<f64>,
-    a: &[LinkShape],
-    wb: &Isometry3<f64>,
-    b: &[LinkShape],
-    tol: f64,
-) -> Result<bool> {
-    let shrunk = |w: &Isometry3<f64>, s: &LinkShape| {
-        s.core.filter(|c| c.2 > tol).map(|(c0, c1, r)| {
-            let p = |x: &Vector3<f64>| pv(&(w * Point3::from(*x)).coords);
-            parry3d_f64::shape::Capsule::new(p(&c0), p(&c1), r - tol)
-        })
-    };
-    for x in a {
-        for y in b {
-            let hit = match (
-                x.core.is_some(),
-                y.core.is_some(),
-                shrunk(wa, x),
-                shrunk(wb, y),
-            ) {
-                (true, true, _, _) => shape_separation(wa, x, wb, y)?.signed_distance < -tol,
-                (true, false, Some(cap), _) => intersects(&cap, &to_pose(&(wb * y.local)), y)?,
-                (false, true, _, Some(cap)) => intersects(&cap, &to_pose(&(wa * x.local)), x)?,
-                _ => shape_separation(wa, x, wb, y)?.signed_distance < -tol,
-            };
-            if hit {
-                return Ok(true);
-            }
-        }
-    }
-    Ok(false)
-}
-
-/// Whether the capsule `cap` (world frame) meets shape `s` at `pose`.
-fn intersects(cap: &parry3d_f64::shape::Capsule, pose: &Pose, s: &LinkShape) -> Result<bool> {
-    guarded("link-link intersection", || {
-        parry3d_f64::query::intersection_test(&Pose::IDENTITY, cap, pose, s.shape.0.as_ref())
-            .ok()
-            .map(|i| i.intersecting)
-    })
-}
-
 impl HandModel {
     /// Signed separation of the digits of fingers `i` and `j` at `q`: the
     /// smallest over every pair of their digits' collision shapes, negative

@@ -5,6 +5,7 @@
 pub mod clearance;
 pub mod collision;
 pub mod link_object;
+pub mod penetration;
 pub mod segment_mesh;
 pub mod voxel;
 pub mod workspace;
