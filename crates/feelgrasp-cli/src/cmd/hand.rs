@@ -325,14 +325,49 @@ fn workspace(c: &HandChoice, resolution: &str, ply: Option<&Path>) -> anyhow::Re
 
 fn export(c: &HandChoice, dir: &Path, density: f64) -> anyhow::Result<()> {
     let h = load(c)?;
+    let files = write_hand_files(&h.model, dir, density)?;
+    let written: Vec<String> = files.meshes.iter().map(|p| p.display().to_string()).collect();
+    let (urdf, side) = (&files.urdf, &files.side);
+    let value = json!({"urdf": urdf.display().to_string(), "side": side.display().to_string(), "meshes": written});
+    print(
+        c.json,
+        &value,
+        format!(
+            "wrote {}\nwrote {}\nwrote {} meshes in {}\n",
+            urdf.display(),
+            side.display(),
+            written.len(),
+            dir.join("meshes").display()
+        ),
+    )
+}
+
+/// The files of an exported hand.
+pub(super) struct HandFiles {
+    /// `NAME.urdf`.
+    pub(super) urdf: PathBuf,
+    /// `NAME.hand.json`, the side file.
+    pub(super) side: PathBuf,
+    /// The links' STL meshes, in `meshes/`.
+    pub(super) meshes: Vec<PathBuf>,
+}
+
+/// Writes the hand into `dir` (created if missing) as `NAME.urdf`, its side
+/// file `NAME.hand.json` and its links' meshes in `meshes/`, every file
+/// whole or not at all; the URDF after its meshes, so that it never names
+/// a mesh that is not there.
+pub(super) fn write_hand_files(
+    model: &HandModel,
+    dir: &Path,
+    density: f64,
+) -> anyhow::Result<HandFiles> {
     let opts = UrdfOptions {
         mesh_prefix: Some("meshes/"),
         density,
     };
-    let text = write_urdf(&h.model, &opts).map_err(|e| bad_input(format!("--density: {e}")))?;
+    let text = write_urdf(model, &opts).map_err(|e| bad_input(format!("--density: {e}")))?;
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let name: String = h
-        .model
+    let name: String = model
         .name
         .chars()
         .map(|ch| {
@@ -349,24 +384,17 @@ fn export(c: &HandChoice, dir: &Path, density: f64) -> anyhow::Result<()> {
     std::fs::create_dir_all(&meshes)
         .with_context(|| format!("cannot create {}", meshes.display()))?;
     let mut written = Vec::new();
-    for (file, stl) in link_meshes(&h.model) {
+    for (file, stl) in link_meshes(model) {
         let path = meshes.join(file);
         write_atomically(&path, &stl)?;
-        written.push(path.display().to_string());
+        written.push(path);
     }
     write_atomically(&urdf, text.as_bytes())?;
-    let side_json = serde_json::to_string_pretty(&to_side_file(&h.model)).context("side file")?;
+    let side_json = serde_json::to_string_pretty(&to_side_file(model)).context("side file")?;
     write_atomically(&side, side_json.as_bytes())?;
-    let value = json!({"urdf": urdf.display().to_string(), "side": side.display().to_string(), "meshes": written});
-    print(
-        c.json,
-        &value,
-        format!(
-            "wrote {}\nwrote {}\nwrote {} meshes in {}\n",
-            urdf.display(),
-            side.display(),
-            written.len(),
-            meshes.display()
-        ),
-    )
+    Ok(HandFiles {
+        urdf,
+        side,
+        meshes: written,
+    })
 }

@@ -30,6 +30,13 @@ pub(super) struct HandChoice {
     pub(super) json: bool,
 }
 
+impl HandChoice {
+    /// What `--hand` names.
+    pub(super) fn name(&self) -> &str {
+        &self.hand
+    }
+}
+
 /// Library errors caused by the input exit with code 2.
 pub(super) fn lib(e: HandError) -> anyhow::Error {
     match e {

@@ -3,5 +3,8 @@ pub mod hand;
 mod hand_forces;
 mod hand_ik;
 mod hand_input;
+pub mod plan;
+mod plan_config;
+mod plan_print;
 pub mod quality;
 mod quality_table;
