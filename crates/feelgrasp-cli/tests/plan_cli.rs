@@ -212,7 +212,14 @@ fn out_folder_holds_the_plan_the_mesh_and_the_hand() {
     let dir = scratch("out");
     let out = dir.join("plan");
     let o = out.to_str().unwrap();
-    let args = ["plan", "builtin:sphere", "--goal", "hold", "--no-timings", "--json"];
+    let args = [
+        "plan",
+        "builtin:sphere",
+        "--goal",
+        "hold",
+        "--no-timings",
+        "--json",
+    ];
     let (code, stdout, err) = run(&[&args[..], &["--out", o]].concat());
     assert_eq!(code, 0, "{err}");
     let plan_text = std::fs::read_to_string(out.join("plan.json")).unwrap();
@@ -240,16 +247,29 @@ fn out_folder_holds_the_plan_the_mesh_and_the_hand() {
             _ => {}
         }
     }
-    assert_eq!(vertices.len() as u64, a["mesh_report"]["vertices"].as_u64().unwrap());
-    assert_eq!(faces.len() as u64, a["mesh_report"]["faces"].as_u64().unwrap());
-    assert!(faces.iter().flatten().all(|&i| (1..=vertices.len()).contains(&i)));
+    assert_eq!(
+        vertices.len() as u64,
+        a["mesh_report"]["vertices"].as_u64().unwrap()
+    );
+    assert_eq!(
+        faces.len() as u64,
+        a["mesh_report"]["faces"].as_u64().unwrap()
+    );
+    assert!(faces
+        .iter()
+        .flatten()
+        .all(|&i| (1..=vertices.len()).contains(&i)));
     // Each contact lies on the face of object.obj the plan names.
     for g in p["grasps"].as_array().unwrap() {
         for c in g["contacts"].as_array().unwrap() {
             let f = faces[c["face"].as_u64().unwrap() as usize];
             let t = f.map(|i| vertices[i - 1]);
             let pt = [0, 1, 2].map(|k| c["point"][k].as_f64().unwrap());
-            assert!(on_triangle(pt, t), "contact {pt:?} is not on face {}", c["face"]);
+            assert!(
+                on_triangle(pt, t),
+                "contact {pt:?} is not on face {}",
+                c["face"]
+            );
         }
     }
 
@@ -257,7 +277,10 @@ fn out_folder_holds_the_plan_the_mesh_and_the_hand() {
     let exported = dir.join("export");
     json(&["hand", "export-urdf", exported.to_str().unwrap(), "--json"]);
     let urdf = std::fs::read_to_string(out.join(&urdf_name)).unwrap();
-    assert_eq!(urdf, std::fs::read_to_string(exported.join(&urdf_name)).unwrap());
+    assert_eq!(
+        urdf,
+        std::fs::read_to_string(exported.join(&urdf_name)).unwrap()
+    );
     let meshes: Vec<&str> = urdf
         .split("filename=\"")
         .skip(1)
@@ -305,19 +328,29 @@ print(n, worst)
     let n: usize = words.next().unwrap().parse().unwrap();
     let worst: f64 = words.next().unwrap().parse().unwrap();
     assert_eq!(n, 3 * p["grasps"].as_array().unwrap().len());
-    assert!(worst < 1e-3, "a touching point is {worst} m from its contact");
+    assert!(
+        worst < 1e-3,
+        "a touching point is {worst} m from its contact"
+    );
 }
 
 #[test]
 fn same_seed_without_timings_gives_the_same_bytes() {
     for extra in [&[][..], &["--json"][..]] {
-        let args = [&["plan", "builtin:sphere", "--seed", "3", "--no-timings"][..], extra].concat();
+        let args = [
+            &["plan", "builtin:sphere", "--seed", "3", "--no-timings"][..],
+            extra,
+        ]
+        .concat();
         let (c1, a, e1) = run(&args);
         let (c2, b, e2) = run_env(&args, &[("RAYON_NUM_THREADS", "1")]);
         assert_eq!((c1, c2), (0, 0), "{e1} {e2}");
         assert_eq!(a, b, "{args:?}");
         // No time in the JSON, none in the summary's funnel or total.
-        assert!(!a.contains("\"seconds\"") && !a.contains("planned in"), "{a}");
+        assert!(
+            !a.contains("\"seconds\"") && !a.contains("planned in"),
+            "{a}"
+        );
     }
 }
 
@@ -345,7 +378,15 @@ fn an_ungraspable_object_gets_an_empty_plan_that_says_why() {
 
 #[test]
 fn mass_sets_the_object_mass() {
-    let p = json(&["plan", "builtin:sphere", "--mass", "0.5", "--max-width", "0.01", "--json"]);
+    let p = json(&[
+        "plan",
+        "builtin:sphere",
+        "--mass",
+        "0.5",
+        "--max-width",
+        "0.01",
+        "--json",
+    ]);
     assert!((p["object"]["mass"].as_f64().unwrap() - 0.5).abs() < 1e-12);
     let (code, _, err) = run(&["plan", "builtin:sphere", "--mass", "1", "--density", "900"]);
     assert_eq!(code, 2);
@@ -361,31 +402,75 @@ fn flags_reach_the_planner_settings() {
     std::fs::write(&felt, r#"[{"centre": [0, 0, 0.01], "radius": 0.02}]"#).unwrap();
     // --max-width 0.01 ends the plan at the object stage: fast.
     let p = json(&[
-        "plan", "builtin:sphere", "--goal", "manipulate", "--mu", "0.4", "--model", "soft",
-        "--torsion", "0.002", "--rest", "0", "--top", "3", "--seed", "7", "--payload", "2",
-        "--max-width", "0.01", "--min-force", "1", "--max-force", "9", "--keep-free",
-        "box:0,0,0,0.01,0.02,0.03", "--task", task.to_str().unwrap(), "--felt",
-        felt.to_str().unwrap(), "--weights", "novelty=0.7,epsilon=0.5", "--exhaustive",
-        "--no-timings", "--json",
+        "plan",
+        "builtin:sphere",
+        "--goal",
+        "manipulate",
+        "--mu",
+        "0.4",
+        "--model",
+        "soft",
+        "--torsion",
+        "0.002",
+        "--rest",
+        "0",
+        "--top",
+        "3",
+        "--seed",
+        "7",
+        "--payload",
+        "2",
+        "--max-width",
+        "0.01",
+        "--min-force",
+        "1",
+        "--max-force",
+        "9",
+        "--keep-free",
+        "box:0,0,0,0.01,0.02,0.03",
+        "--task",
+        task.to_str().unwrap(),
+        "--felt",
+        felt.to_str().unwrap(),
+        "--weights",
+        "novelty=0.7,epsilon=0.5",
+        "--exhaustive",
+        "--no-timings",
+        "--json",
     ]);
     let s = &p["settings"];
     assert_eq!(s["goal"], "manipulate");
     assert_eq!(s["mu"], 0.4);
     assert_eq!(s["model"]["soft"]["torsion"], 0.002);
-    assert_eq!((s["rest"].clone(), s["top"].clone(), s["seed"].clone()), (0.into(), 3.into(), 7.into()));
+    assert_eq!(
+        (s["rest"].clone(), s["top"].clone(), s["seed"].clone()),
+        (0.into(), 3.into(), 7.into())
+    );
     assert_eq!(s["payload"], 2.0);
     assert_eq!(s["max_width"], 0.01);
-    assert_eq!((s["min_normal_force"].clone(), s["max_normal_force"].clone()), (1.0.into(), 9.0.into()));
+    assert_eq!(
+        (s["min_normal_force"].clone(), s["max_normal_force"].clone()),
+        (1.0.into(), 9.0.into())
+    );
     assert_eq!(s["keep_free"]["kind"], "box");
     assert_eq!(s["keep_free"]["max"], serde_json::json!([0.01, 0.02, 0.03]));
-    assert_eq!(s["task_wrenches"], serde_json::json!([[0.0, 0.0, 3.0, 0.0, 0.0, 0.01], [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]]));
+    assert_eq!(
+        s["task_wrenches"],
+        serde_json::json!([
+            [0.0, 0.0, 3.0, 0.0, 0.0, 0.01],
+            [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+        ])
+    );
     assert_eq!(s["felt"][0]["radius"], 0.02);
     assert_eq!(s["oversample"], 0);
     assert_eq!(s["timings"], false);
     // The named weights changed; the others are manipulate's defaults
     // (docs/planner.md): force_margin 0.3, centre 0.2, surface 0.1, joints 0.1.
     let w = &s["weights"];
-    assert_eq!((w["novelty"].clone(), w["epsilon"].clone()), (0.7.into(), 0.5.into()));
+    assert_eq!(
+        (w["novelty"].clone(), w["epsilon"].clone()),
+        (0.7.into(), 0.5.into())
+    );
     assert_eq!(w["force_margin"], 0.3);
     assert_eq!(w["centre"], 0.2);
     assert_eq!(w["surface"], 0.1);
@@ -417,7 +502,10 @@ fn bad_input_exits_2_naming_the_flag_or_file() {
         (vec!["--weights", "grip=1"], "--weights"),
         (vec!["--model", "soft"], "--torsion"),
         (vec!["--min-force", "5", "--max-force", "1"], "--max-force"),
-        (vec!["--goal", "manipulate", "--task", task.to_str().unwrap()], "task.json"),
+        (
+            vec!["--goal", "manipulate", "--task", task.to_str().unwrap()],
+            "task.json",
+        ),
         (vec!["--top", "0"], "--top"),
     ];
     for (extra, needle) in cases {
@@ -432,7 +520,10 @@ fn bad_input_exits_2_naming_the_flag_or_file() {
     // A mesh 1 mm across: the units are wrong.
     let (code, _, err) = run(&["plan", tiny.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("tiny.obj") && err.contains("--units mm"), "{err}");
+    assert!(
+        err.contains("tiny.obj") && err.contains("--units mm"),
+        "{err}"
+    );
     // The same mesh read in metres as if in km (--scale): too large.
     let (code, _, err) = run(&["plan", tiny.to_str().unwrap(), "--scale", "1e4"]);
     assert_eq!(code, 2, "{err}");
@@ -445,17 +536,32 @@ fn bad_input_exits_2_naming_the_flag_or_file() {
 #[test]
 fn the_mug_handed_over_keeps_its_handle_free() {
     let p = json(&[
-        "plan", "builtin:mug", "--goal", "manipulate", "--keep-free", "handle", "--top", "10",
+        "plan",
+        "builtin:mug",
+        "--goal",
+        "manipulate",
+        "--keep-free",
+        "handle",
+        "--top",
+        "10",
         "--json",
     ]);
     let grasps = p["grasps"].as_array().unwrap();
-    assert!(!grasps.is_empty(), "no grasp: {}", p["report"]["empty_because"]);
+    assert!(
+        !grasps.is_empty(),
+        "no grasp: {}",
+        p["report"]["empty_because"]
+    );
     // The cup's outer radius is 0.035 m; the handle lies beyond, on +x
     // (crates/feelgrasp/src/object/builtins.rs).
     for g in grasps {
         for c in g["contacts"].as_array().unwrap() {
             let x = c["point"][0].as_f64().unwrap();
-            assert!(x <= 0.035 + 5e-4, "grasp {} touches the handle side at x = {x}", g["rank"]);
+            assert!(
+                x <= 0.035 + 5e-4,
+                "grasp {} touches the handle side at x = {x}",
+                g["rank"]
+            );
         }
     }
     // The region did eliminate candidates on the handle.
@@ -474,7 +580,14 @@ fn the_mug_handed_over_keeps_its_handle_free() {
 fn the_barrett_like_hand_runs_through_the_same_stages() {
     // A low friction coefficient keeps the pairs few, so the optimiser's
     // palm poses stay quick.
-    let args = ["plan", "builtin:sphere", "--mu", "0.05", "--json", "--no-timings"];
+    let args = [
+        "plan",
+        "builtin:sphere",
+        "--mu",
+        "0.05",
+        "--json",
+        "--no-timings",
+    ];
     let b = json(&[&args[..], &["--hand", "barrett_like"]].concat());
     let p = json(&args);
     assert_eq!(b["hand"]["name"], "barrett_like");

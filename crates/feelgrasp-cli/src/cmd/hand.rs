@@ -326,7 +326,11 @@ fn workspace(c: &HandChoice, resolution: &str, ply: Option<&Path>) -> anyhow::Re
 fn export(c: &HandChoice, dir: &Path, density: f64) -> anyhow::Result<()> {
     let h = load(c)?;
     let files = write_hand_files(&h.model, dir, density)?;
-    let written: Vec<String> = files.meshes.iter().map(|p| p.display().to_string()).collect();
+    let written: Vec<String> = files
+        .meshes
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect();
     let (urdf, side) = (&files.urdf, &files.side);
     let value = json!({"urdf": urdf.display().to_string(), "side": side.display().to_string(), "meshes": written});
     print(

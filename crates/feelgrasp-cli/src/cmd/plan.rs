@@ -60,7 +60,10 @@ pub fn run(args: PlanArgs) -> anyhow::Result<()> {
     }
     let hand = load(&args.hand)?;
     for file in &hand.unresolved {
-        eprintln!("feelgrasp: warning: --hand {}: mesh {file} not used (missing or not STL)", args.hand_name());
+        eprintln!(
+            "feelgrasp: warning: --hand {}: mesh {file} not used (missing or not STL)",
+            args.hand_name()
+        );
     }
     let analysis = analyse(&args, cfg.seed)?;
     if let Some(FreeRegion::Patch { index }) = cfg.keep_free {
@@ -99,7 +102,10 @@ pub fn run(args: PlanArgs) -> anyhow::Result<()> {
     } else {
         let mut s = super::plan_print::summary(&planned, &cfg);
         if let Some(dir) = &args.out {
-            s.push_str(&format!("\nwrote plan.json, object.obj and the hand in {}\n", dir.display()));
+            s.push_str(&format!(
+                "\nwrote plan.json, object.obj and the hand in {}\n",
+                dir.display()
+            ));
         }
         s
     };
@@ -119,7 +125,10 @@ fn analyse(args: &PlanArgs, seed: u64) -> anyhow::Result<Analysis> {
     let bad = |e: object::ObjectError| bad_input(e.to_string());
     let units: object::Units = args.units.parse().map_err(bad)?;
     if !(args.scale.is_finite() && args.scale > 0.0) {
-        return Err(bad_input(format!("--scale {}: must be a positive number", args.scale)));
+        return Err(bad_input(format!(
+            "--scale {}: must be a positive number",
+            args.scale
+        )));
     }
     let mesh = object::load(
         &args.mesh,
@@ -132,10 +141,14 @@ fn analyse(args: &PlanArgs, seed: u64) -> anyhow::Result<Analysis> {
     check_size(&mesh, &args.mesh)?;
     let density = match (args.density, args.mass) {
         (Some(d), _) if !(d.is_finite() && d > 0.0) => {
-            return Err(bad_input(format!("--density {d}: must be a positive number of kg/m^3")))
+            return Err(bad_input(format!(
+                "--density {d}: must be a positive number of kg/m^3"
+            )))
         }
         (_, Some(m)) if !(m.is_finite() && m > 0.0) => {
-            return Err(bad_input(format!("--mass {m}: must be a positive number of kg")))
+            return Err(bad_input(format!(
+                "--mass {m}: must be a positive number of kg"
+            )))
         }
         (Some(d), _) => d,
         (None, _) => object::builtins::default_density(&args.mesh).map_err(bad)?,
@@ -194,9 +207,11 @@ fn check_size(mesh: &Mesh, source: &str) -> anyhow::Result<()> {
 /// The planner's refusals as bad input naming the flag.
 fn plan_error(e: PlanError, args: &PlanArgs) -> anyhow::Error {
     match e {
-        PlanError::BadSetting { field, reason } => {
-            bad_input(format!("{}: {reason}", flag_of(field)))
-        }
+        PlanError::BadSetting { field, reason } => bad_input(format!(
+            "{}: {}",
+            flag_of(field),
+            reason.replace("min_normal_force", "--min-force")
+        )),
         e @ PlanError::NoSuchPose { .. } => bad_input(format!(
             "--rest {}: {e}",
             args.settings.rest.unwrap_or_default()
@@ -210,7 +225,10 @@ fn plan_error(e: PlanError, args: &PlanArgs) -> anyhow::Error {
 }
 
 fn out_error(dir: &Path, e: &std::io::Error) -> anyhow::Error {
-    bad_input(format!("--out {}: cannot create the folder: {e}", dir.display()))
+    bad_input(format!(
+        "--out {}: cannot create the folder: {e}",
+        dir.display()
+    ))
 }
 
 /// Writes the hand (URDF, side file, meshes), `object.obj` and last
@@ -233,7 +251,11 @@ fn write_out(dir: &Path, planned: &mut Plan, mesh: &Mesh, hand: &HandModel) -> a
 fn obj_text(mesh: &Mesh) -> String {
     use std::fmt::Write as _;
     let mut s = String::with_capacity(40 * (mesh.vertices.len() + mesh.faces.len()));
-    let _ = writeln!(s, "# {}: the analysed mesh, object frame, metres", mesh.name);
+    let _ = writeln!(
+        s,
+        "# {}: the analysed mesh, object frame, metres",
+        mesh.name
+    );
     for v in &mesh.vertices {
         let _ = writeln!(s, "v {} {} {}", v.x, v.y, v.z);
     }

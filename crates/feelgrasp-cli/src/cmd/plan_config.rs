@@ -96,8 +96,11 @@ pub fn flag_of(field: &str) -> String {
 
 /// The goal named by `--goal`.
 pub fn goal(s: &str) -> anyhow::Result<Goal> {
-    s.parse()
-        .map_err(|_| bad_input(format!("--goal {s}: unknown goal; expected feel, hold or manipulate")))
+    s.parse().map_err(|_| {
+        bad_input(format!(
+            "--goal {s}: unknown goal; expected feel, hold or manipulate"
+        ))
+    })
 }
 
 /// The settings the flags give, before the planner's own validation.
@@ -186,7 +189,9 @@ fn free_region(s: &str) -> anyhow::Result<FreeRegion> {
     }
     if let Some(k) = s.strip_prefix("patch:") {
         let index = k.trim().parse().map_err(|_| {
-            bad_input(format!("{what} {s}: patch:K needs a patch index K (see `feelgrasp analyze`)"))
+            bad_input(format!(
+                "{what} {s}: patch:K needs a patch index K (see `feelgrasp analyze`)"
+            ))
         })?;
         return Ok(FreeRegion::Patch { index });
     }
@@ -255,10 +260,15 @@ fn weights(s: &str, mut w: Weights) -> anyhow::Result<Weights> {
     const KEYS: &str = "epsilon, force_margin, centre, surface, joints, novelty";
     for item in s.split(',').filter(|i| !i.trim().is_empty()) {
         let (key, value) = item.split_once('=').ok_or_else(|| {
-            bad_input(format!("--weights: {item:?} is not key=value (keys: {KEYS})"))
+            bad_input(format!(
+                "--weights: {item:?} is not key=value (keys: {KEYS})"
+            ))
         })?;
         let v: f64 = value.trim().parse().map_err(|_| {
-            bad_input(format!("--weights: {}: not a number: {value:?}", key.trim()))
+            bad_input(format!(
+                "--weights: {}: not a number: {value:?}",
+                key.trim()
+            ))
         })?;
         let slot = match key.trim() {
             "epsilon" => &mut w.epsilon,

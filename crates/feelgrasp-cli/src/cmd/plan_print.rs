@@ -48,22 +48,23 @@ pub fn summary(plan: &Plan, cfg: &PlanConfig) -> String {
         cfg.top
     );
     for g in &plan.grasps {
-        let a = g.approach_on_table;
+        let a = g.approach_on_table.map(|v| (v * 100.0).round() / 100.0 + 0.0);
         let _ = writeln!(
             s,
             "#{} score {:.3}, margin {:.2} N, approach ({:.2}, {:.2}, {:.2}) on the table",
             g.rank, g.score, g.verdict.margin, a[0], a[1], a[2]
         );
         for c in &g.contacts {
-            let p = c.point;
+            // In mm to 0.1 mm; `+ 0.0` turns a negative zero into 0.
+            let p = c.point.map(|v| (v * 1e4).round() / 10.0 + 0.0);
             let _ = writeln!(
                 s,
                 "    {:<10} {:<10} ({:7.1}, {:7.1}, {:7.1})",
                 c.finger,
                 c.spot,
-                p[0] * 1e3,
-                p[1] * 1e3,
-                p[2] * 1e3
+                p[0],
+                p[1],
+                p[2]
             );
         }
     }
