@@ -489,6 +489,12 @@ fn bad_input_exits_2_naming_the_flag_or_file() {
     write_cube(&tiny, 0.001);
     let task = dir.join("task.json");
     std::fs::write(&task, "[[1, 2, 3]]").unwrap();
+    let felt = dir.join("felt.json");
+    std::fs::write(&felt, r#"[{"centre": [0, 0, 0], "radius": -1}]"#).unwrap();
+    let felt_text = dir.join("felt_text.json");
+    std::fs::write(&felt_text, "centre 0 0 0").unwrap();
+    let broken = dir.join("broken.urdf");
+    std::fs::write(&broken, "<robot name=\"r\"><link name=").unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["--goal", "fly"], "--goal"),
         (vec!["--seed", "abc"], "--seed"),
@@ -507,6 +513,16 @@ fn bad_input_exits_2_naming_the_flag_or_file() {
             "task.json",
         ),
         (vec!["--top", "0"], "--top"),
+        (vec!["--disturbance", "0.3"], "--disturbance"),
+        (vec!["--torsion", "0.01"], "--torsion"),
+        (vec!["--felt", felt.to_str().unwrap()], "--felt"),
+        (
+            vec!["--felt", felt_text.to_str().unwrap()],
+            "felt_text.json",
+        ),
+        (vec!["--hand", broken.to_str().unwrap()], "broken.urdf"),
+        (vec!["--mass", "-2"], "--mass"),
+        (vec!["--weights", "epsilon=-1"], "--weights"),
     ];
     for (extra, needle) in cases {
         let args = [&["plan", "builtin:sphere"][..], &extra[..]].concat();

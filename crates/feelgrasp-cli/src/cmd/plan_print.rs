@@ -48,7 +48,9 @@ pub fn summary(plan: &Plan, cfg: &PlanConfig) -> String {
         cfg.top
     );
     for g in &plan.grasps {
-        let a = g.approach_on_table.map(|v| (v * 100.0).round() / 100.0 + 0.0);
+        let a = g
+            .approach_on_table
+            .map(|v| (v * 100.0).round() / 100.0 + 0.0);
         let _ = writeln!(
             s,
             "#{} score {:.3}, margin {:.2} N, approach ({:.2}, {:.2}, {:.2}) on the table",
@@ -60,11 +62,7 @@ pub fn summary(plan: &Plan, cfg: &PlanConfig) -> String {
             let _ = writeln!(
                 s,
                 "    {:<10} {:<10} ({:7.1}, {:7.1}, {:7.1})",
-                c.finger,
-                c.spot,
-                p[0],
-                p[1],
-                p[2]
+                c.finger, c.spot, p[0], p[1], p[2]
             );
         }
     }
