@@ -32,9 +32,9 @@
 //! ```
 
 pub mod goal;
+pub mod plan;
 pub mod hand;
 pub mod object;
-pub mod plan;
 pub mod restraint;
 
 pub use restraint::{analysis, closure, contact, error, examples, grasp, linalg, quality, screw};

@@ -8,9 +8,7 @@ use std::collections::BTreeMap;
 use nalgebra::{Point3, Vector3};
 
 use super::error::{bad, Result};
-use super::schema::{
-    arr, ClearanceFigures, GoalVerdict, PlannedContact, PlannedGrasp, Pose, TouchError,
-};
+use super::schema::{arr, ClearanceFigures, GoalVerdict, PlannedContact, PlannedGrasp, Pose, TouchError};
 use super::search::{Accepted, SearchContext};
 use crate::hand::clearance::{PairClass, Scene};
 use crate::hand::model::HandModel;
@@ -123,12 +121,9 @@ pub fn build_grasp(ctx: &SearchContext, g: &Accepted, rank: usize) -> Result<Pla
         center: Some(arr(&a.center_of_mass)),
         torque_scale: Some(a.max_radius),
     };
-    let grasp = spec.build().map_err(|e| {
-        bad(
-            "contacts",
-            format!("the planned contacts do not form a grasp: {e}"),
-        )
-    })?;
+    let grasp = spec
+        .build()
+        .map_err(|e| bad("contacts", format!("the planned contacts do not form a grasp: {e}")))?;
     let quality = analyze(&grasp, &AnalysisOptions::default());
     let approach = palm.rotation * Vector3::z();
     let scene = Scene {

@@ -157,11 +157,7 @@ pub(crate) fn in_region(
 /// The handle of an object with a hole: the surface beyond the hole's near
 /// edge (half its free diameter before its centre, plus 3 mm), seen from
 /// the centre of mass across the hole's axis.
-fn handle_side(
-    analysis: &Analysis,
-    hole: &crate::object::skeleton::Hole,
-    p: &Vector3<f64>,
-) -> bool {
+fn handle_side(analysis: &Analysis, hole: &crate::object::skeleton::Hole, p: &Vector3<f64>) -> bool {
     let axis = hole.axis.normalize();
     let mut u = hole.centre - analysis.center_of_mass;
     u -= axis * axis.dot(&u);
@@ -192,11 +188,7 @@ pub fn candidates(
         match face_patch.get(face).copied().filter(|&p| p != usize::MAX) {
             Some(p) => {
                 let patch = &a.patches[p];
-                (
-                    Some(p),
-                    patch_score(patch, input.pad_radius),
-                    patch.curvature,
-                )
+                (Some(p), patch_score(patch, input.pad_radius), patch.curvature)
             }
             None => (None, 0.3, 0.0),
         }
@@ -214,21 +206,20 @@ pub fn candidates(
             curvature: patch.curvature,
         });
     }
-    let push_hit =
-        |raw: &mut Vec<Candidate>, hit: Option<(Vector3<f64>, Vector3<f64>, usize)>, source| {
-            if let Some((point, normal, face)) = hit {
-                let (patch, surface, curvature) = surface_of(face);
-                raw.push(Candidate {
-                    point,
-                    normal,
-                    face,
-                    patch,
-                    source,
-                    surface,
-                    curvature,
-                });
-            }
-        };
+    let push_hit = |raw: &mut Vec<Candidate>, hit: Option<(Vector3<f64>, Vector3<f64>, usize)>, source| {
+        if let Some((point, normal, face)) = hit {
+            let (patch, surface, curvature) = surface_of(face);
+            raw.push(Candidate {
+                point,
+                normal,
+                face,
+                patch,
+                source,
+                surface,
+                curvature,
+            });
+        }
+    };
     let ring = |axis: &Vector3<f64>| -> Vec<Vector3<f64>> {
         let (u, v) = perpendiculars(axis);
         (0..RING)
@@ -240,11 +231,7 @@ pub fn candidates(
     };
     for neck in &a.necks {
         for d in ring(&neck.axis.normalize()) {
-            push_hit(
-                &mut raw,
-                hit_from_outside(input, &neck.centre, &d),
-                Source::Neck,
-            );
+            push_hit(&mut raw, hit_from_outside(input, &neck.centre, &d), Source::Neck);
         }
     }
     // Round the centre of gravity, across the long and the short axis.

@@ -224,10 +224,7 @@ impl PlanConfig {
             return Err(bad("mu", format!("must lie in [0, 10], got {}", self.mu)));
         }
         if !(3..=64).contains(&self.edges) {
-            return Err(bad(
-                "edges",
-                format!("must lie in 3..=64, got {}", self.edges),
-            ));
+            return Err(bad("edges", format!("must lie in 3..=64, got {}", self.edges)));
         }
         if let ContactModel::Soft { torsion } = self.model {
             if !(torsion.is_finite() && torsion >= 0.0) {
@@ -235,10 +232,7 @@ impl PlanConfig {
             }
         }
         if !(1..=1000).contains(&self.top) {
-            return Err(bad(
-                "top",
-                format!("must lie in 1..=1000, got {}", self.top),
-            ));
+            return Err(bad("top", format!("must lie in 1..=1000, got {}", self.top)));
         }
         positive("payload", self.payload)?;
         if let Some(w) = self.max_width {
@@ -282,11 +276,9 @@ impl PlanConfig {
             }
         }
         for (i, f) in self.felt.iter().enumerate() {
-            if !(f.centre.iter().all(|v| v.is_finite()) && f.radius.is_finite() && f.radius > 0.0) {
-                return Err(bad(
-                    "felt",
-                    format!("region {i} needs a finite centre and a positive radius"),
-                ));
+            if !(f.centre.iter().all(|v| v.is_finite()) && f.radius.is_finite() && f.radius > 0.0)
+            {
+                return Err(bad("felt", format!("region {i} needs a finite centre and a positive radius")));
             }
         }
         for (field, v) in self.weights().values() {
@@ -314,10 +306,7 @@ impl PlanConfig {
         {
             return Err(bad(
                 "workspace_resolution",
-                format!(
-                    "must lie in [0.001, 0.05] m, got {}",
-                    self.workspace_resolution
-                ),
+                format!("must lie in [0.001, 0.05] m, got {}", self.workspace_resolution),
             ));
         }
         positive("diversity_distance", self.diversity_distance + 1e-300)?;

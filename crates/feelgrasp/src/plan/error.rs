@@ -22,9 +22,7 @@ pub enum PlanError {
         reason: String,
     },
     /// The resting-pose index is not one of the object's poses.
-    #[error(
-        "resting pose {index} does not exist: the object has {count} resting poses (0..{count})"
-    )]
+    #[error("resting pose {index} does not exist: the object has {count} resting poses (0..{count})")]
     NoSuchPose {
         /// The index asked for.
         index: usize,
@@ -35,9 +33,7 @@ pub enum PlanError {
     #[error("the object has no stable resting pose on the table")]
     NoRestingPose,
     /// `keep_free: handle` on an object without a hole.
-    #[error(
-        "the free region `handle` needs an object with a hole (a handle); this object has none"
-    )]
+    #[error("the free region `handle` needs an object with a hole (a handle); this object has none")]
     NoHandle,
     /// The object or its mesh was refused.
     #[error(transparent)]

@@ -26,11 +26,7 @@ pub fn in_workspace(ws: &Workspace, palm: &Isometry3<f64>, feet: &[(usize, Vecto
 /// How many pairs of fingers need the real interference check: those
 /// with a contact in their common workspace `WD_i n WD_j`, the collision
 /// space of eq. (9). (The real check runs on every configuration anyway.)
-pub fn collision_space_pairs(
-    ws: &Workspace,
-    palm: &Isometry3<f64>,
-    feet: &[(usize, Vector3<f64>)],
-) -> usize {
+pub fn collision_space_pairs(ws: &Workspace, palm: &Isometry3<f64>, feet: &[(usize, Vector3<f64>)]) -> usize {
     let inv = palm.inverse();
     let local: Vec<(usize, Vector3<f64>)> = feet
         .iter()
@@ -149,10 +145,7 @@ pub struct ForceOutcome {
 impl ForceOutcome {
     /// The smallest margin over the cases (N).
     pub fn margin(&self) -> f64 {
-        self.cases
-            .iter()
-            .map(|c| c.margin)
-            .fold(f64::INFINITY, f64::min)
+        self.cases.iter().map(|c| c.margin).fold(f64::INFINITY, f64::min)
     }
 }
 
@@ -183,30 +176,16 @@ pub struct ForceSetting<'a> {
 /// Force feasibility of configuration `c`: every load case solved with the
 /// joints' limits ([`hand_grasp_forces`]). `Err(reason)` names the first
 /// case the drives cannot carry.
-pub fn forces(
-    s: &ForceSetting,
-    c: &Configuration,
-) -> Result<std::result::Result<ForceOutcome, String>> {
+pub fn forces(s: &ForceSetting, c: &Configuration) -> Result<std::result::Result<ForceOutcome, String>> {
     let inv = c.palm.inverse();
     let torsion = match s.model {
         ContactModel::Soft { torsion } => torsion,
         _ => 0.0,
     };
-    let mu = if matches!(s.model, ContactModel::Frictionless) {
-        0.0
-    } else {
-        s.mu
-    };
+    let mu = if matches!(s.model, ContactModel::Frictionless) { 0.0 } else { s.mu };
     let mut contacts: Vec<HandContact> = Vec::with_capacity(c.touches.len());
     for (t, (_, n)) in c.touches.iter().zip(s.contacts) {
-        contacts.push(s.hand.hand_contact(
-            &c.joints,
-            t.link,
-            &t.local,
-            &(inv.rotation * n),
-            mu,
-            torsion,
-        )?);
+        contacts.push(s.hand.hand_contact(&c.joints, t.link, &t.local, &(inv.rotation * n), mu, torsion)?);
     }
     // Palm frame to table frame.
     let palm_in_table = s.on_table * c.palm;

@@ -40,19 +40,19 @@
 //! assert!(p.grasps[0].verdict.margin > 0.0);
 //! ```
 
-mod build;
 pub mod candidates;
 pub mod config;
 pub mod error;
 pub mod grasp_check;
 pub mod palm_fit;
 pub mod palm_pamh;
+mod build;
 mod pipeline;
+mod search;
 pub mod ranking;
 pub mod report;
 pub mod restraint_stage;
 pub mod schema;
-mod search;
 pub mod span;
 pub mod touch;
 pub mod tuples;

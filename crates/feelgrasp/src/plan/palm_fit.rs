@@ -20,9 +20,7 @@
 //! 1988), at the mid joints and at a quarter and three quarters of every
 //! range.
 
-use nalgebra::{
-    DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
-};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use super::touch::{Configuration, Touch};
 use crate::hand::model::{HandModel, Shape};
@@ -59,11 +57,7 @@ pub fn touchers(hand: &HandModel) -> Vec<Vec<Toucher>> {
         for s in &hand.links[pad.link].shapes {
             let (cylinder, core) = match s {
                 Shape::Capsule { .. } => (false, s.core()),
-                Shape::Cylinder {
-                    pose,
-                    half_length,
-                    radius,
-                } => (
+                Shape::Cylinder { pose, half_length, radius } => (
                     true,
                     Some((
                         (pose * Point3::new(0.0, 0.0, -half_length)).coords,
@@ -141,11 +135,7 @@ impl Problem<'_> {
             let rot = x.rot * lp.rotation;
             let axis = (rot * (t.b - t.a)).normalize();
             let n = self.normals[k];
-            out.push(if t.cylinder {
-                AXIS_WEIGHT * axis.dot(&n)
-            } else {
-                0.0
-            });
+            out.push(if t.cylinder { AXIS_WEIGHT * axis.dot(&n) } else { 0.0 });
             let m = rot * t.normal;
             // The pad normal's miss, square to the core (turning about the
             // core is free for a round link).
@@ -178,13 +168,7 @@ fn cost(r: &[f64]) -> f64 {
 
 /// The rotation `R` minimising `sum w |R a - b|^2` over point pairs
 /// (centred) and direction pairs.
-pub(crate) fn kabsch(
-    a: &[Vector3<f64>],
-    b: &[Vector3<f64>],
-    da: &[Vector3<f64>],
-    db: &[Vector3<f64>],
-    scale: f64,
-) -> (Rotation3<f64>, Vector3<f64>) {
+pub(crate) fn kabsch(a: &[Vector3<f64>], b: &[Vector3<f64>], da: &[Vector3<f64>], db: &[Vector3<f64>], scale: f64) -> (Rotation3<f64>, Vector3<f64>) {
     let ca = a.iter().sum::<Vector3<f64>>() / a.len() as f64;
     let cb = b.iter().sum::<Vector3<f64>>() / b.len() as f64;
     let mut h = Matrix3::zeros();
@@ -232,31 +216,17 @@ pub fn fit(
     let mut poses = vec![Isometry3::identity(); hand.links.len()];
     let starts: [f64; 3] = [0.5, 0.25, 0.75];
     for frac in starts {
-        let q0: Vec<f64> = limits
-            .iter()
-            .map(|(lo, hi)| lo + frac * (hi - lo))
-            .collect();
+        let q0: Vec<f64> = limits.iter().map(|(lo, hi)| lo + frac * (hi - lo)).collect();
         hand.link_poses_into(&q0, &mut poses);
-        let s0: Vec<f64> = touch
-            .iter()
-            .map(|t| 0.5 * (t.s_range.0 + t.s_range.1))
-            .collect();
+        let s0: Vec<f64> = touch.iter().map(|t| 0.5 * (t.s_range.0 + t.s_range.1)).collect();
         let pads: Vec<Vector3<f64>> = touch
             .iter()
             .zip(&s0)
             .map(|(t, s)| (poses[t.link] * Point3::from(t.a + (t.b - t.a) * *s)).coords)
             .collect();
-        let dirs: Vec<Vector3<f64>> = touch
-            .iter()
-            .map(|t| poses[t.link].rotation * t.normal)
-            .collect();
+        let dirs: Vec<Vector3<f64>> = touch.iter().map(|t| poses[t.link].rotation * t.normal).collect();
         let (rot, pos) = kabsch(&pads, &prob.feet, &dirs, normals, 0.03);
-        let x0 = State {
-            rot,
-            pos,
-            q: q0,
-            s: s0,
-        };
+        let x0 = State { rot, pos, q: q0, s: s0 };
         if let Some(x) = solve(&prob, x0, &mut poses) {
             return Some(configuration(&prob, &x, &mut poses));
         }

@@ -30,9 +30,7 @@
 //! also checks the joint limits): [`Pamh::ik_pad_face`] (a pad anywhere on
 //! its face) and [`Pamh::ik_surface`] (the fingertip cap).
 
-use nalgebra::{
-    Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
-};
+use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::touch::{Configuration, Touch};
 use crate::hand::contact_point::SurfaceSpot;
@@ -61,10 +59,7 @@ fn circles_meet(a: [f64; 2], b: [f64; 2], rad: f64) -> Vec<[f64; 2]> {
     let h = (rad * rad - 0.25 * len * len).max(0.0).sqrt();
     let m = [a[0] + 0.5 * d[0], a[1] + 0.5 * d[1]];
     let u = [-d[1] / len, d[0] / len];
-    vec![
-        [m[0] + h * u[0], m[1] + h * u[1]],
-        [m[0] - h * u[0], m[1] - h * u[1]],
-    ]
+    vec![[m[0] + h * u[0], m[1] + h * u[1]], [m[0] - h * u[0], m[1] - h * u[1]]]
 }
 
 /// The palm poses of the family for contacts touched by finger 1, finger 2
@@ -214,7 +209,7 @@ fn finger_touches(
     }
     if cap_may_reach(pamh, finger, &(p - n * pamh.params.half_thickness)) {
         if let SurfaceAnswer::Reached(sols) = pamh.ik_surface_with(&req, rest, false)? {
-            for s in sols {
+        for s in sols {
                 found.push((1.5, s, "tip".to_string(), 3));
             }
         }

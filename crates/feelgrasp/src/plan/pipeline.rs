@@ -43,13 +43,10 @@ fn least_width(hull: &crate::object::Mesh) -> f64 {
     (0..hull.faces.len())
         .map(|f| {
             let n = hull.face_normal(f);
-            let (lo, hi) =
-                hull.vertices
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                        let t = v.dot(&n);
-                        (lo.min(t), hi.max(t))
-                    });
+            let (lo, hi) = hull.vertices.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                let t = v.dot(&n);
+                (lo.min(t), hi.max(t))
+            });
             hi - lo
         })
         .fold(f64::INFINITY, f64::min)
@@ -80,11 +77,7 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
     if hand.fingers.len() < 3 {
         return Err(bad(
             "hand",
-            format!(
-                "the planner needs three fingers; {} has {}",
-                hand.name,
-                hand.fingers.len()
-            ),
+            format!("the planner needs three fingers; {} has {}", hand.name, hand.fingers.len()),
         ));
     }
     let pose_index = match cfg.rest {
@@ -105,10 +98,7 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
     if touch.iter().take(3).any(|t| t.is_empty()) {
         return Err(bad(
             "hand",
-            format!(
-                "every finger of {} needs a pad on a capsule or cylinder link",
-                hand.name
-            ),
+            format!("every finger of {} needs a pad on a capsule or cylinder link", hand.name),
         ));
     }
     let radius = touch.iter().flatten().map(|t| t.radius).fold(0.0, f64::max);
@@ -126,18 +116,12 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
     let width = least_width(&hull);
     if a.mass > cfg.payload {
         st.reject(
-            format!(
-                "weighs {:.3} kg, more than the arm's payload of {:.3} kg",
-                a.mass, cfg.payload
-            ),
+            format!("weighs {:.3} kg, more than the arm's payload of {:.3} kg", a.mass, cfg.payload),
             1,
         );
     } else if width > max_width {
         st.reject(
-            format!(
-                "its least width {:.3} m exceeds the hand's span {:.3} m",
-                width, max_width
-            ),
+            format!("its least width {:.3} m exceeds the hand's span {:.3} m", width, max_width),
             1,
         );
     } else {
@@ -183,23 +167,14 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
     let mut st = StageTally::start("pairs", "contact pairs");
     let (tuple_list, counts) = tuples(&cands, &limits);
     st.take(counts.pairs_examined);
-    st.reject(
-        "the line between them leaves a friction cone (not antipodal)",
-        counts.not_antipodal,
-    );
+    st.reject("the line between them leaves a friction cone (not antipodal)", counts.not_antipodal);
     st.reject("wider than the hand's span", counts.bad_width);
-    st.reject(
-        "a near copy of a better pair, or beyond max_pairs",
-        counts.pairs_over_budget,
-    );
+    st.reject("a near copy of a better pair, or beyond max_pairs", counts.pairs_over_budget);
     st.pass(counts.pairs);
     stages.push(st.finish());
     let mut st = StageTally::start("thirds", "pairs");
     st.take(counts.pairs);
-    st.reject(
-        "no third contact pushes across the pair within reach",
-        counts.pairs_without_third,
-    );
+    st.reject("no third contact pushes across the pair within reach", counts.pairs_without_third);
     st.pass(counts.pairs - counts.pairs_without_third);
     st.note(format!("{} tuples formed", tuple_list.len()));
     stages.push(st.finish());
@@ -212,14 +187,7 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
         .par_iter()
         .map(|t| {
             let cs: Vec<Contact> = t.iter().map(|&k| contact(k)).collect();
-            restraint_test(
-                cfg.goal,
-                &cs,
-                cfg.model,
-                cfg.edges,
-                &a.center_of_mass,
-                a.max_radius,
-            )
+            restraint_test(cfg.goal, &cs, cfg.model, cfg.edges, &a.center_of_mass, a.max_radius)
         })
         .collect();
     let weights = cfg.weights();
@@ -270,10 +238,7 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
         }
     }
     st.pass(assignments.len());
-    st.note(format!(
-        "{} assignments of contacts to fingers",
-        assignments.len()
-    ));
+    st.note(format!("{} assignments of contacts to fingers", assignments.len()));
     stages.push(st.finish());
 
     // 6-10. The hand stages, best first.

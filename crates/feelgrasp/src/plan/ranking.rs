@@ -108,11 +108,6 @@ pub fn distinct(
     angle: f64,
 ) -> bool {
     let n = a.0.len().min(b.0.len()).max(1);
-    let moved: f64 =
-        a.0.iter()
-            .zip(b.0)
-            .map(|(p, q)| (p - q).norm())
-            .sum::<f64>()
-            / n as f64;
+    let moved: f64 = a.0.iter().zip(b.0).map(|(p, q)| (p - q).norm()).sum::<f64>() / n as f64;
     moved >= distance || a.1.angle_to(b.1) >= angle
 }

@@ -66,16 +66,12 @@ pub fn restraint_test(
                     Err(ThreeContact::PlaneMissesCone { .. }) => {
                         Err("the contact plane misses a friction cone: no squeeze")
                     }
-                    Err(ThreeContact::NoInternalForce) => {
-                        Err("no internal force squeezes the contacts")
-                    }
+                    Err(ThreeContact::NoInternalForce) => Err("no internal force squeezes the contacts"),
                     Err(_) => Err("internal forces undecided"),
                 }
             } else {
-                let fc: Vec<ForceContact> = contacts
-                    .iter()
-                    .map(|c| ForceContact::of(c, model))
-                    .collect();
+                let fc: Vec<ForceContact> =
+                    contacts.iter().map(|c| ForceContact::of(c, model)).collect();
                 match grasp_forces(&ForceProblem::squeeze(fc, 1.0, 100.0)) {
                     Ok(g) if g.verdict.is_feasible() => Ok(()),
                     Ok(_) => Err("no internal force squeezes the contacts"),

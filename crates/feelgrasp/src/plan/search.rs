@@ -114,18 +114,9 @@ pub fn assignments(
         Gripper::Pamh(_) => PAMH_ORDERS.to_vec(),
         Gripper::Model(hand) => {
             let q = hand.mid_joints();
-            let Ok(poses) = hand.link_poses(&q) else {
-                return Vec::new();
-            };
+            let Ok(poses) = hand.link_poses(&q) else { return Vec::new() };
             let mut out = Vec::new();
-            let perms = [
-                [0, 1, 2],
-                [0, 2, 1],
-                [1, 0, 2],
-                [1, 2, 0],
-                [2, 0, 1],
-                [2, 1, 0],
-            ];
+            let perms = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
             for p in perms {
                 let m: Vec<Vector3<f64>> = p
                     .iter()
@@ -189,17 +180,9 @@ const MAX_TRIES: usize = 8;
 const CHUNK: usize = 16;
 
 /// Runs the hand stages on `assignments` best first.
-pub fn search(
-    ctx: &SearchContext,
-    assignments: &[Assignment],
-) -> Result<(Vec<Accepted>, Vec<StageReport>)> {
+pub fn search(ctx: &SearchContext, assignments: &[Assignment]) -> Result<(Vec<Accepted>, Vec<StageReport>)> {
     let cfg = ctx.cfg;
-    let cases = load_cases(
-        cfg.goal,
-        ctx.analysis.mass,
-        &cfg.task_wrenches,
-        cfg.disturbance,
-    );
+    let cases = load_cases(cfg.goal, ctx.analysis.mass, &cfg.task_wrenches, cfg.disturbance);
     let target = if cfg.oversample == 0 {
         usize::MAX
     } else {
@@ -245,8 +228,7 @@ pub fn search(
                 seconds: Some(c.seconds),
                 reasons,
                 note: (k == PALM).then(|| {
-                    "the hand stages run best first; their seconds are summed over threads"
-                        .to_string()
+                    "the hand stages run best first; their seconds are summed over threads".to_string()
                 }),
             }
         })
@@ -274,42 +256,38 @@ fn try_assignment(
     let nrm: [Vector3<f64>; 3] = std::array::from_fn(|k| c[asg.tuple[k]].normal);
     // Palm pose.
     n[PALM].input = 1;
-    let poses: Vec<(Isometry3<f64>, Option<Configuration>)> =
-        timed(&mut n[PALM], || match ctx.gripper {
-            Gripper::Pamh(pamh) => {
-                // Finger 1, finger 2, thumb.
-                let by_finger =
-                    [1usize, 2, 0].map(|f| asg.fingers.iter().position(|&x| x == f).unwrap_or(0));
-                let fp = by_finger.map(|k| pts[k]);
-                let fnrm = by_finger.map(|k| nrm[k]);
-                palm_poses(pamh, &fp, &fnrm, ctx.radius, ctx.hull)
-                    .into_iter()
-                    .filter(|p| (ctx.on_table * p).translation.vector.z > 0.0)
-                    .map(|p| (p, None))
-                    .collect()
-            }
-            Gripper::Model(hand) => {
-                let mut out = Vec::new();
-                for set in 0..2 {
-                    let tl: Vec<&Toucher> = asg
-                        .fingers
-                        .iter()
-                        .map(|&f| ctx.touch[f].get(set).unwrap_or(&ctx.touch[f][0]))
-                        .collect();
-                    if let Some(conf) = fit(hand, &tl, &pts, &nrm) {
-                        if (ctx.on_table * conf.palm).translation.vector.z > 0.0 {
-                            out.push((conf.palm, Some(conf)));
-                            break;
-                        }
+    let poses: Vec<(Isometry3<f64>, Option<Configuration>)> = timed(&mut n[PALM], || match ctx.gripper {
+        Gripper::Pamh(pamh) => {
+            // Finger 1, finger 2, thumb.
+            let by_finger = [1usize, 2, 0].map(|f| asg.fingers.iter().position(|&x| x == f).unwrap_or(0));
+            let fp = by_finger.map(|k| pts[k]);
+            let fnrm = by_finger.map(|k| nrm[k]);
+            palm_poses(pamh, &fp, &fnrm, ctx.radius, ctx.hull)
+                .into_iter()
+                .filter(|p| (ctx.on_table * p).translation.vector.z > 0.0)
+                .map(|p| (p, None))
+                .collect()
+        }
+        Gripper::Model(hand) => {
+            let mut out = Vec::new();
+            for set in 0..2 {
+                let tl: Vec<&Toucher> = asg
+                    .fingers
+                    .iter()
+                    .map(|&f| ctx.touch[f].get(set).unwrap_or(&ctx.touch[f][0]))
+                    .collect();
+                if let Some(conf) = fit(hand, &tl, &pts, &nrm) {
+                    if (ctx.on_table * conf.palm).translation.vector.z > 0.0 {
+                        out.push((conf.palm, Some(conf)));
+                        break;
                     }
                 }
-                out
             }
-        });
+            out
+        }
+    });
     if poses.is_empty() {
-        n[PALM]
-            .reasons
-            .add("no palm pose above the table touches every contact");
+        n[PALM].reasons.add("no palm pose above the table touches every contact");
         return Ok((n, None));
     }
     n[PALM].output = 1;
@@ -327,9 +305,7 @@ fn try_assignment(
     n[WORKSPACE].output = poses.len();
     let rejected = n[WORKSPACE].input - poses.len();
     for _ in 0..rejected {
-        n[WORKSPACE]
-            .reasons
-            .add("a contact outside its finger's workspace (eqs. 5-7)");
+        n[WORKSPACE].reasons.add("a contact outside its finger's workspace (eqs. 5-7)");
     }
     n[CSPACE].input = poses.len();
     let pairs: Vec<usize> = timed(&mut n[CSPACE], || {
@@ -346,8 +322,7 @@ fn try_assignment(
     for ((palm, conf), cs) in poses.into_iter().zip(pairs) {
         let found = match (ctx.gripper, conf) {
             (Gripper::Pamh(pamh), _) => {
-                let by_finger =
-                    [1usize, 2, 0].map(|f| asg.fingers.iter().position(|&x| x == f).unwrap_or(0));
+                let by_finger = [1usize, 2, 0].map(|f| asg.fingers.iter().position(|&x| x == f).unwrap_or(0));
                 let fp = by_finger.map(|k| pts[k]);
                 let fnrm = by_finger.map(|k| nrm[k]);
                 let mut list = touch_at(pamh, &palm, &fp, &fnrm)?;
@@ -361,15 +336,11 @@ fn try_assignment(
                 }
                 list
             }
-            (Gripper::Model(_), Some(cf)) if cf.normal_error <= GENERIC_NORMAL_TOLERANCE => {
-                vec![cf]
-            }
+            (Gripper::Model(_), Some(cf)) if cf.normal_error <= GENERIC_NORMAL_TOLERANCE => vec![cf],
             _ => Vec::new(),
         };
         if found.is_empty() {
-            n[IK]
-                .reasons
-                .add("a finger cannot touch its contact with its surface");
+            n[IK].reasons.add("a finger cannot touch its contact with its surface");
         } else {
             n[IK].output += 1;
         }
@@ -406,13 +377,7 @@ fn try_assignment(
         }
         n[CLEAR].input += 1;
         let fault = timed(&mut n[CLEAR], || {
-            clearance_fault(
-                ctx.clearance,
-                &cf,
-                ctx.query,
-                &ctx.on_table,
-                ctx.cfg.penetration_tolerance,
-            )
+            clearance_fault(ctx.clearance, &cf, ctx.query, &ctx.on_table, ctx.cfg.penetration_tolerance)
         })?;
         if let Some(r) = fault {
             n[CLEAR].reasons.add(r);

@@ -13,16 +13,10 @@ use crate::hand::model::HandModel;
 const GRID: usize = 6;
 
 /// Feet and pad normals of finger `f`'s touchers over the joint grid (palm frame).
-fn samples(
-    hand: &HandModel,
-    touch: &[Toucher],
-    f: usize,
-) -> Vec<(Vector3<f64>, Vector3<f64>, f64)> {
+fn samples(hand: &HandModel, touch: &[Toucher], f: usize) -> Vec<(Vector3<f64>, Vector3<f64>, f64)> {
     let limits = hand.limits();
     let mut out = Vec::new();
-    let Some(last) = touch.first() else {
-        return out;
-    };
+    let Some(last) = touch.first() else { return out };
     let dofs = hand.chain_dofs(last.link);
     let total = GRID.pow(dofs.len() as u32);
     let mut poses = vec![Isometry3::identity(); hand.links.len()];

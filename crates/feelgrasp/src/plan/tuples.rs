@@ -86,7 +86,8 @@ pub fn tuples(c: &[Candidate], lim: &TupleLimits) -> (Vec<Tuple>, TupleCounts) {
             }
             match antipodal_angle(&c[a], &c[b]) {
                 Some(t) if t <= lim.pair_angle => {
-                    let score = c[a].surface * c[b].surface * (1.0 - 0.5 * t / lim.pair_angle);
+                    let score =
+                        c[a].surface * c[b].surface * (1.0 - 0.5 * t / lim.pair_angle);
                     pairs.push((score, a, b));
                 }
                 _ => counts.not_antipodal += 1,

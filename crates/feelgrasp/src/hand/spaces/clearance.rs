@@ -414,9 +414,7 @@ impl HandClearance {
             }
         }
         for &(a, b) in &self.pairs {
-            if let Some(sep) =
-                link_separation(&poses[a], &self.shapes[a], &poses[b], &self.shapes[b])?
-            {
+            if let Some(sep) = link_separation(&poses[a], &self.shapes[a], &poses[b], &self.shapes[b])? {
                 if sep.signed_distance < -tolerance {
                     return Ok(Some(PairClass::HandHand));
                 }

@@ -237,14 +237,9 @@ pub(crate) fn object_penetrates(
     }
     let pose = to_pose(&(w * s.local));
     let meets = guarded("link-object intersection", || {
-        parry3d_f64::query::intersection_test(
-            &pose,
-            s.shape.0.as_ref(),
-            &Pose::IDENTITY,
-            mesh.trimesh(),
-        )
-        .ok()
-        .map(|i| i.intersecting)
+        parry3d_f64::query::intersection_test(&pose, s.shape.0.as_ref(), &Pose::IDENTITY, mesh.trimesh())
+            .ok()
+            .map(|i| i.intersecting)
     })?;
     if meets || inside(mesh, &(w * s.local).translation.vector) {
         return exact();
