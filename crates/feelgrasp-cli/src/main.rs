@@ -32,7 +32,7 @@ enum Command {
     /// Describe an object from its mesh: health, mass, class, topology, symmetry, necks, holes, patches, contact sites.
     Analyze(cmd::analyze::AnalyzeArgs),
     /// Plan grasps of an object for a goal (feel, hold, manipulate) and explain what eliminated the rest.
-    Plan(cmd::plan::PlanArgs),
+    Plan(Box<cmd::plan::PlanArgs>),
 }
 
 fn main() -> ExitCode {
@@ -52,7 +52,7 @@ fn main() -> ExitCode {
         Command::Quality(args) => cmd::quality::run(args),
         Command::Hand(args) => cmd::hand::run(args),
         Command::Analyze(args) => cmd::analyze::run(args),
-        Command::Plan(args) => cmd::plan::run(args),
+        Command::Plan(args) => cmd::plan::run(*args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
