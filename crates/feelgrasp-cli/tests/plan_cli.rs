@@ -533,6 +533,24 @@ fn bad_input_exits_2_naming_the_flag_or_file() {
         assert!(out.is_empty(), "{args:?}: {out}");
     }
     assert!(!under.exists());
+    // A new --out folder is not left behind by a plan refused later.
+    let fresh = dir.join("fresh");
+    let (code, _, err) = run(&[
+        "plan",
+        "builtin:sphere",
+        "--rest",
+        "99",
+        "--out",
+        fresh.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!fresh.exists());
+    let (code, _, err) = run(&["plan", "builtin:sphere", "--out", regular.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--out") && err.contains("not a folder"),
+        "{err}"
+    );
     // A mesh 1 mm across: the units are wrong.
     let (code, _, err) = run(&["plan", tiny.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");

@@ -10,7 +10,7 @@ use anyhow::Context;
 use clap::Args;
 use feelgrasp::hand::HandModel;
 use feelgrasp::object::{self, Analysis, AnalyzeOptions, LoadOptions, Mesh};
-use feelgrasp::plan::{plan, FreeRegion, Gripper, Plan, PlanError};
+use feelgrasp::plan::{plan, FreeRegion, Gripper, Plan, PlanConfig, PlanError};
 
 use super::hand::write_hand_files;
 use super::hand_input::{lib, load, HandChoice};
@@ -54,10 +54,30 @@ pub struct PlanArgs {
 /// Runs `feelgrasp plan`.
 pub fn run(args: PlanArgs) -> anyhow::Result<()> {
     let cfg = config(&args.settings)?;
-    if let Some(dir) = &args.out {
-        // Fail before the work, not after it.
-        std::fs::create_dir_all(dir).map_err(|e| out_error(dir, &e))?;
+    // The output folder is made before the work, so that a path that
+    // cannot be written fails at once; a plan that then fails takes the
+    // folder away again if it made it and left it empty.
+    let made = match &args.out {
+        Some(dir) if !dir.exists() => {
+            std::fs::create_dir_all(dir).map_err(|e| out_error(dir, &e))?;
+            Some(dir)
+        }
+        Some(dir) if !dir.is_dir() => {
+            return Err(bad_input(format!(
+                "--out {}: exists and is not a folder",
+                dir.display()
+            )))
+        }
+        _ => None,
+    };
+    let result = plan_and_print(&args, &cfg);
+    if let (Err(_), Some(dir)) = (&result, made) {
+        let _ = std::fs::remove_dir(dir);
     }
+    result
+}
+
+fn plan_and_print(args: &PlanArgs, cfg: &PlanConfig) -> anyhow::Result<()> {
     let hand = load(&args.hand)?;
     for file in &hand.unresolved {
         eprintln!(
@@ -65,7 +85,7 @@ pub fn run(args: PlanArgs) -> anyhow::Result<()> {
             args.hand_name()
         );
     }
-    let analysis = analyse(&args, cfg.seed)?;
+    let analysis = analyse(args, cfg.seed)?;
     if let Some(FreeRegion::Patch { index }) = cfg.keep_free {
         if index >= analysis.patches.len() {
             return Err(bad_input(format!(
@@ -85,7 +105,7 @@ pub fn run(args: PlanArgs) -> anyhow::Result<()> {
         Some(p) => Gripper::Pamh(p),
         None => Gripper::Model(&hand.model),
     };
-    let mut planned = plan(&analysis, gripper, &cfg).map_err(|e| plan_error(e, &args))?;
+    let mut planned = plan(&analysis, gripper, cfg).map_err(|e| plan_error(e, args))?;
     if let Some(dir) = &args.out {
         write_out(dir, &mut planned, &analysis.mesh, &hand.model).map_err(|e| {
             if crate::exit::code_for(&e) == crate::exit::BAD_INPUT {
@@ -100,7 +120,7 @@ pub fn run(args: PlanArgs) -> anyhow::Result<()> {
         s.push('\n');
         s
     } else {
-        let mut s = super::plan_print::summary(&planned, &cfg);
+        let mut s = super::plan_print::summary(&planned, cfg);
         if let Some(dir) = &args.out {
             s.push_str(&format!(
                 "\nwrote plan.json, object.obj and the hand in {}\n",
