@@ -552,16 +552,30 @@ fn bad_input_exits_2_naming_the_flag_or_file() {
         "{err}"
     );
     // A mesh 1 mm across: the units are wrong.
-    let (code, _, err) = run(&["plan", tiny.to_str().unwrap()]);
+    let t = tiny.to_str().unwrap();
+    let (code, _, err) = run(&["plan", t]);
     assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("tiny.obj") && err.contains("--units mm"),
+        err.contains("tiny.obj") && err.contains("are the units right"),
         "{err}"
     );
-    // The same mesh read in metres as if in km (--scale): too large.
-    let (code, _, err) = run(&["plan", tiny.to_str().unwrap(), "--scale", "1e4"]);
+    // A 70 mm cube written in millimetres but read as metres: too large,
+    // and --units mm is the cure.
+    let big = dir.join("cube70mm.obj");
+    write_cube(&big, 70.0);
+    let b = big.to_str().unwrap();
+    let (code, _, err) = run(&["plan", b]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("tiny.obj") && err.contains("10 m"), "{err}");
+    assert!(
+        err.contains("cube70mm.obj") && err.contains("10 m") && err.contains("--units mm"),
+        "{err}"
+    );
+    let (code, _, err) = run(&["plan", b, "--units", "mm", "--max-width", "0.01"]);
+    assert_eq!(code, 0, "{err}");
+    // The tiny cube read in millimetres is smaller still: still refused.
+    let (code, _, err) = run(&["plan", t, "--units", "mm"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--units m"), "{err}");
     let (code, _, err) = run(&["plan", dir.join("none.obj").to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("none.obj"), "{err}");

@@ -158,7 +158,7 @@ fn analyse(args: &PlanArgs, seed: u64) -> anyhow::Result<Analysis> {
         },
     )
     .map_err(bad)?;
-    check_size(&mesh, &args.mesh)?;
+    check_size(&mesh, &args.mesh, &args.units)?;
     let density = match (args.density, args.mass) {
         (Some(d), _) if !(d.is_finite() && d > 0.0) => {
             return Err(bad_input(format!(
@@ -197,8 +197,8 @@ fn analyse(args: &PlanArgs, seed: u64) -> anyhow::Result<Analysis> {
 
 /// Refuses a mesh whose bounding box is under [`MIN_DIAGONAL`] or over
 /// [`MAX_DIAGONAL`] across: the hand could never grasp it, and the units
-/// are most likely wrong.
-fn check_size(mesh: &Mesh, source: &str) -> anyhow::Result<()> {
+/// are most likely wrong. `units` is what `--units` says the numbers are.
+fn check_size(mesh: &Mesh, source: &str, units: &str) -> anyhow::Result<()> {
     let mut lo = nalgebra::Vector3::repeat(f64::INFINITY);
     let mut hi = nalgebra::Vector3::repeat(f64::NEG_INFINITY);
     for &v in mesh.faces.iter().flatten() {
@@ -210,15 +210,30 @@ fn check_size(mesh: &Mesh, source: &str) -> anyhow::Result<()> {
     if !diagonal.is_finite() {
         return Err(bad_input(format!("{source}: the mesh has no faces")));
     }
+    let read_as = match units {
+        "mm" => "millimetres",
+        "cm" => "centimetres",
+        _ => "metres",
+    };
     if diagonal < MIN_DIAGONAL {
+        // Reading the numbers in a smaller unit only shrinks the object.
+        let hint = match units {
+            "m" => "if it is this small, --scale S enlarges it",
+            _ => "a file in metres needs --units m",
+        };
         return Err(bad_input(format!(
-            "{source}: the mesh is only {:.3} mm across (bounding-box diagonal); are the units right? try --units mm",
-            diagonal * 1e3
+            "{source}: the mesh is only {:.3} mm across (bounding-box diagonal), under {} mm: are the units right? its numbers are read as {read_as}; {hint}",
+            diagonal * 1e3,
+            MIN_DIAGONAL * 1e3
         )));
     }
     if diagonal > MAX_DIAGONAL {
+        let hint = match units {
+            "mm" => "--scale S shrinks it",
+            _ => "a file in millimetres needs --units mm",
+        };
         return Err(bad_input(format!(
-            "{source}: the mesh is {diagonal:.1} m across (bounding-box diagonal), more than {MAX_DIAGONAL} m; are the units right? (--units, --scale)"
+            "{source}: the mesh is {diagonal:.1} m across (bounding-box diagonal), over {MAX_DIAGONAL} m: are the units right? its numbers are read as {read_as}; {hint}"
         )));
     }
     Ok(())
