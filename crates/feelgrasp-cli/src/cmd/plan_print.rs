@@ -91,4 +91,10 @@ fn funnel(s: &mut String, stages: &[StageReport]) {
             st.name, st.input, st.unit, st.output, st.not_tried, secs
         );
     }
+    // The remarks say where the unit changes (tuples into assignments).
+    for st in stages {
+        if let Some(note) = &st.note {
+            let _ = writeln!(s, "  {}: {note}", st.name);
+        }
+    }
 }
