@@ -37,35 +37,13 @@ fn sphere_hold_plan_has_the_schema_and_grasps() {
         }
     }
     assert!(p.get("report").unwrap().get("empty_because").is_none());
-    // The funnel: stages whose unit does not change never gain items.
+    // The funnel: no stage gains items.
     for s in p["report"]["stages"].as_array().unwrap() {
-        if s["name"] == "assignment" {
-            continue; // see funnel_never_gains_items_at_any_stage
-        }
         assert!(
             s["input"].as_u64().unwrap() >= s["output"].as_u64().unwrap(),
             "stage {}: {} in, {} out",
             s["name"],
             s["input"],
-            s["output"]
-        );
-    }
-}
-
-/// The assignment stage takes tuples and counts the assignments it makes
-/// (several per tuple) as its output, so its output exceeds its input: a
-/// defect of the planner's report, to be fixed in the library.
-#[test]
-#[ignore = "the planner's assignment stage counts assignments out of tuples in"]
-fn funnel_never_gains_items_at_any_stage() {
-    let p = sphere_hold();
-    for s in p["report"]["stages"].as_array().unwrap() {
-        assert!(
-            s["input"].as_u64().unwrap() >= s["output"].as_u64().unwrap(),
-            "stage {}: {} {} in, {} out",
-            s["name"],
-            s["input"],
-            s["unit"],
             s["output"]
         );
     }

@@ -200,7 +200,7 @@ impl PlanConfig {
             max_candidates: 160,
             max_pairs: 240,
             thirds_per_pair: 12,
-            max_fits: 300,
+            max_fits: 150,
             penetration_tolerance: crate::hand::clearance::PLANNER_TOLERANCE,
             workspace_resolution: 0.004,
             oversample: 8,

@@ -274,11 +274,14 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
     let mut st = StageTally::start("assignment", "tuples");
     st.take(passed.len());
     let mut assignments: Vec<Assignment> = Vec::new();
+    let mut assigned = 0;
     for (i, eps, terms) in &passed {
         let t = tuple_list[*i];
         let list = super::search::assignments(gripper, &touch, &cands, &t, &on_table);
         if list.is_empty() {
             st.reject("no finger order faces the contacts", 1);
+        } else {
+            assigned += 1;
         }
         for fingers in list {
             assignments.push(Assignment {
@@ -289,7 +292,7 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
             });
         }
     }
-    st.pass(assignments.len());
+    st.pass(assigned);
     st.note(format!(
         "{} assignments of contacts to fingers",
         assignments.len()

@@ -152,6 +152,8 @@ pub fn assignments(
 /// Counts of one lazy stage.
 #[derive(Debug, Default, Clone)]
 struct Count {
+    /// Configurations made (the inverse-kinematics stage only).
+    configurations: usize,
     input: usize,
     output: usize,
     not_tried: usize,
@@ -161,6 +163,7 @@ struct Count {
 
 impl Count {
     fn merge(&mut self, o: Count) {
+        self.configurations += o.configurations;
         self.input += o.input;
         self.output += o.output;
         self.not_tried += o.not_tried;
@@ -381,6 +384,7 @@ fn try_assignment(
         configs.extend(found.into_iter().map(|f| (f, cs)));
     }
     n[IK].seconds += ik_start.elapsed().as_secs_f64();
+    n[IK].configurations += configs.len();
     let limits = ctx.gripper.model().limits();
     let mut scored: Vec<(f64, Configuration, usize)> = configs
         .into_iter()
