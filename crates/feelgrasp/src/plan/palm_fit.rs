@@ -229,7 +229,7 @@ pub fn fit(
     let mut poses = vec![Isometry3::identity(); hand.links.len()];
     let starts: [f64; 3] = [0.5, 0.25, 0.75];
     let up = on_table.rotation.inverse() * Vector3::z();
-    let tries: Vec<(f64, bool)> = [(0.5, true), (0.3, true)]
+    let tries: Vec<(f64, bool)> = [(0.2, true), (0.35, true)]
         .into_iter()
         .chain(starts.iter().map(|&f| (f, false)))
         .collect();

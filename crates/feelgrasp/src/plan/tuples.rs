@@ -157,7 +157,13 @@ fn thirds_for(c: &[Candidate], a: usize, b: usize, lim: &TupleLimits) -> Vec<usi
         }
         // Distance of the line of action from the midpoint.
         let miss = (to_mid - t.normal * t.normal.dot(&to_mid)).norm();
-        let square = 1.0 - across / (lim.max_across + 0.5);
+        // The PAMH's thumb pushes across the pair; a hand whose third
+        // finger may stand beside one of the pair prefers it there.
+        let square = if lim.max_across < 1.0 {
+            1.0 - across / (lim.max_across + 0.5)
+        } else {
+            0.5 + 0.5 * across
+        };
         let score = t.surface * square / (1.0 + miss / w) / (1.0 + dist / lim.third_reach);
         scored.push((score, k));
     }
