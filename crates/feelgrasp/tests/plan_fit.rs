@@ -22,7 +22,10 @@ fn the_optimiser_recovers_grasps_made_by_forward_kinematics() {
     ];
     for (yaw, q) in cases {
         let palm = Isometry3::new(Vector3::new(0.01, -0.02, 0.15), Vector3::new(0.0, 0.0, yaw))
-            * Isometry3::new(Vector3::zeros(), Vector3::new(std::f64::consts::PI, 0.0, 0.0));
+            * Isometry3::new(
+                Vector3::zeros(),
+                Vector3::new(std::f64::consts::PI, 0.0, 0.0),
+            );
         let poses = hand.link_poses(&q).unwrap();
         let (mut points, mut normals) = (Vec::new(), Vec::new());
         for finger in pads.iter().take(3) {

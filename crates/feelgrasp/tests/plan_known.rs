@@ -276,3 +276,37 @@ fn a_hand_from_urdf_goes_through_the_same_stages() {
     assert_eq!(names(&pb), names(&pp));
     check_plan(&pb, &a, &barrett);
 }
+
+#[test]
+fn the_plan_moves_with_the_mesh() {
+    // Translating the mesh translates every contact and leaves every score
+    // as it was. (Grasps that differ only by which of the two opposed
+    // fingers takes which contact tie in score, and round-off may order
+    // them either way: they are matched as sets of contacts.)
+    let mesh = primitives::box_mesh(Vector3::new(0.05, 0.04, 0.06), 5).unwrap();
+    let t = Vector3::new(0.3, -0.2, 0.1);
+    let moved = mesh.transformed(&nalgebra::Matrix3::identity(), &t);
+    let (a, b) = (analysed(mesh, 400.0), analysed(moved, 400.0));
+    let (pa, pb) = (
+        pamh_plan(&a, Goal::Hold, |_| {}),
+        pamh_plan(&b, Goal::Hold, |_| {}),
+    );
+    assert!(!pa.grasps.is_empty());
+    assert_eq!(pa.grasps.len(), pb.grasps.len());
+    let same_contacts = |ga: &feelgrasp::plan::PlannedGrasp, gb: &feelgrasp::plan::PlannedGrasp| {
+        ga.contacts.iter().all(|ca| {
+            gb.contacts
+                .iter()
+                .any(|cb| (Vector3::from(ca.point) + t - Vector3::from(cb.point)).norm() < 1e-6)
+        })
+    };
+    for ga in &pa.grasps {
+        let twin = pb
+            .grasps
+            .iter()
+            .find(|gb| same_contacts(ga, gb))
+            .unwrap_or_else(|| panic!("grasp {} has no moved twin", ga.rank));
+        assert!((ga.score - twin.score).abs() < 1e-9);
+        assert!((ga.verdict.margin - twin.verdict.margin).abs() < 1e-6);
+    }
+}
