@@ -188,7 +188,13 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
 
     // 3. Pairs and thirds.
     let limits = TupleLimits {
-        pair_angle: pair_angle(cfg.mu),
+        pair_angle: match gripper {
+            Gripper::Pamh(_) => pair_angle(cfg.mu),
+            // A hand without opposed fingers grasps round objects as a
+            // tripod: no pair is antipodal, each pair's line lies 30
+            // degrees off the normals (the restraint stage then decides).
+            Gripper::Model(_) => pair_angle(cfg.mu).max(50f64.to_radians()),
+        },
         min_width: 0.002,
         max_width,
         third_reach: third_reach(gripper, span),
