@@ -189,6 +189,9 @@ const NAMES: [(&str, &str); 6] = [
 
 /// Most configurations of one assignment given to the clearance stage.
 const MAX_TRIES: usize = 8;
+/// Palm poses of one assignment taken through workspace and inverse
+/// kinematics at a time; the first grasp found ends the assignment.
+const POSE_CHUNK: usize = 64;
 /// Assignments per chunk.
 const CHUNK: usize = 16;
 
@@ -321,34 +324,133 @@ fn try_assignment(
         return Ok((n, None));
     }
     n[PALM].output = 1;
-    // Workspace and collision space.
+    // The hand stages on the palm poses in chunks: the first grasp found
+    // ends the assignment.
     let feet: Vec<(usize, Vector3<f64>)> = (0..3)
         .map(|k| (asg.fingers[k], pts[k] - nrm[k] * ctx.radius))
         .collect();
-    n[WORKSPACE].input = poses.len();
+    let hand = ctx.gripper.model();
+    let contacts: Vec<(Vector3<f64>, Vector3<f64>)> = (0..3).map(|k| (pts[k], nrm[k])).collect();
+    let torque_limits = hand.drive_torque_limits();
+    let setting = ForceSetting {
+        hand,
+        contacts: &contacts,
+        mu: ctx.cfg.mu,
+        model: ctx.cfg.model,
+        com: ctx.analysis.center_of_mass,
+        on_table: ctx.on_table,
+        cases,
+        min_normal: ctx.cfg.min_normal_force,
+        max_normal: ctx.cfg.max_normal_force,
+        torque_limits: &torque_limits,
+    };
+    let limits = hand.limits();
+    let total_poses = poses.len();
+    let mut tries = 0;
+    let mut seen = 0;
+    let mut rest = poses.into_iter();
+    loop {
+        let chunk: Vec<_> = rest.by_ref().take(POSE_CHUNK).collect();
+        if chunk.is_empty() || tries >= MAX_TRIES {
+            n[WORKSPACE].not_tried += total_poses - seen;
+            break;
+        }
+        seen += chunk.len();
+        let configs = pose_chunk(ctx, asg, &pts, &nrm, &feet, chunk, &mut n)?;
+        let mut scored: Vec<(f64, Configuration, usize)> = configs
+            .into_iter()
+            .map(|(cf, cs)| (joint_term(&limits, &cf.joints), cf, cs))
+            .collect();
+        scored.sort_by(|a, b| b.0.total_cmp(&a.0));
+        // Clearance and forces, best joints first.
+        let total = scored.len();
+        for (k, (jt, cf, cs)) in scored.into_iter().enumerate() {
+            if tries >= MAX_TRIES {
+                n[CLEAR].not_tried += total - k;
+                break;
+            }
+            tries += 1;
+            n[CLEAR].input += 1;
+            let fault = timed(&mut n[CLEAR], || {
+                clearance_fault(
+                    ctx.clearance,
+                    &cf,
+                    ctx.query,
+                    &ctx.on_table,
+                    ctx.cfg.penetration_tolerance,
+                )
+            })?;
+            if let Some(r) = fault {
+                n[CLEAR].reasons.add(r);
+                continue;
+            }
+            n[CLEAR].output += 1;
+            n[FORCES].input += 1;
+            let f = timed(&mut n[FORCES], || forces(&setting, &cf))?;
+            match f {
+                Err(r) => n[FORCES].reasons.add(&r),
+                Ok(outcome) => {
+                    n[FORCES].output += 1;
+                    let span = 0.5 * (ctx.cfg.max_normal_force - ctx.cfg.min_normal_force);
+                    let terms = ScoreTerms {
+                        joints: jt,
+                        force_margin: (outcome.margin() / span).clamp(0.0, 1.0),
+                        ..asg.terms
+                    };
+                    n[CLEAR].not_tried += total - k - 1;
+                    n[WORKSPACE].not_tried += total_poses - seen;
+                    return Ok((
+                        n,
+                        Some(Accepted {
+                            assignment: *asg,
+                            config: cf,
+                            forces: outcome,
+                            terms,
+                            collision_pairs: cs,
+                        }),
+                    ));
+                }
+            }
+        }
+    }
+    Ok((n, None))
+}
+
+/// Workspace, collision space and inverse kinematics on a chunk of palm
+/// poses: the configurations that touch every contact, with their count of
+/// finger pairs in the collision space.
+fn pose_chunk(
+    ctx: &SearchContext,
+    asg: &Assignment,
+    pts: &[Vector3<f64>; 3],
+    nrm: &[Vector3<f64>; 3],
+    feet: &[(usize, Vector3<f64>)],
+    poses: Vec<(Isometry3<f64>, Option<Configuration>)>,
+    n: &mut [Count],
+) -> Result<Vec<(Configuration, usize)>> {
+    n[WORKSPACE].input += poses.len();
+    let before = poses.len();
     let poses: Vec<_> = timed(&mut n[WORKSPACE], || {
         poses
             .into_iter()
-            .filter(|(p, _)| in_workspace(ctx.workspace, p, &feet))
+            .filter(|(p, _)| in_workspace(ctx.workspace, p, feet))
             .collect()
     });
-    n[WORKSPACE].output = poses.len();
-    let rejected = n[WORKSPACE].input - poses.len();
-    for _ in 0..rejected {
+    n[WORKSPACE].output += poses.len();
+    for _ in 0..before - poses.len() {
         n[WORKSPACE]
             .reasons
             .add("a contact outside its finger's workspace (eqs. 5-7)");
     }
-    n[CSPACE].input = poses.len();
+    n[CSPACE].input += poses.len();
     let pairs: Vec<usize> = timed(&mut n[CSPACE], || {
         poses
             .iter()
-            .map(|(p, _)| collision_space_pairs(ctx.workspace, p, &feet))
+            .map(|(p, _)| collision_space_pairs(ctx.workspace, p, feet))
             .collect()
     });
-    n[CSPACE].output = poses.len();
-    // Inverse kinematics.
-    n[IK].input = poses.len();
+    n[CSPACE].output += poses.len();
+    n[IK].input += poses.len();
     let mut configs: Vec<(Configuration, usize)> = Vec::new();
     let ik_start = Instant::now();
     for ((palm, conf), cs) in poses.into_iter().zip(pairs) {
@@ -385,76 +487,7 @@ fn try_assignment(
     }
     n[IK].seconds += ik_start.elapsed().as_secs_f64();
     n[IK].configurations += configs.len();
-    let limits = ctx.gripper.model().limits();
-    let mut scored: Vec<(f64, Configuration, usize)> = configs
-        .into_iter()
-        .map(|(cf, cs)| (joint_term(&limits, &cf.joints), cf, cs))
-        .collect();
-    scored.sort_by(|a, b| b.0.total_cmp(&a.0));
-    // Clearance and forces, best joints first.
-    let hand = ctx.gripper.model();
-    let contacts: Vec<(Vector3<f64>, Vector3<f64>)> = (0..3).map(|k| (pts[k], nrm[k])).collect();
-    let torque_limits = hand.drive_torque_limits();
-    let setting = ForceSetting {
-        hand,
-        contacts: &contacts,
-        mu: ctx.cfg.mu,
-        model: ctx.cfg.model,
-        com: ctx.analysis.center_of_mass,
-        on_table: ctx.on_table,
-        cases,
-        min_normal: ctx.cfg.min_normal_force,
-        max_normal: ctx.cfg.max_normal_force,
-        torque_limits: &torque_limits,
-    };
-    let total = scored.len();
-    for (tried, (jt, cf, cs)) in scored.into_iter().enumerate() {
-        if tried >= MAX_TRIES {
-            n[CLEAR].not_tried += total - tried;
-            break;
-        }
-        n[CLEAR].input += 1;
-        let fault = timed(&mut n[CLEAR], || {
-            clearance_fault(
-                ctx.clearance,
-                &cf,
-                ctx.query,
-                &ctx.on_table,
-                ctx.cfg.penetration_tolerance,
-            )
-        })?;
-        if let Some(r) = fault {
-            n[CLEAR].reasons.add(r);
-            continue;
-        }
-        n[CLEAR].output += 1;
-        n[FORCES].input += 1;
-        let f = timed(&mut n[FORCES], || forces(&setting, &cf))?;
-        match f {
-            Err(r) => n[FORCES].reasons.add(&r),
-            Ok(outcome) => {
-                n[FORCES].output += 1;
-                let span = 0.5 * (ctx.cfg.max_normal_force - ctx.cfg.min_normal_force);
-                let terms = ScoreTerms {
-                    joints: jt,
-                    force_margin: (outcome.margin() / span).clamp(0.0, 1.0),
-                    ..asg.terms
-                };
-                n[CLEAR].not_tried += total - tried - 1;
-                return Ok((
-                    n,
-                    Some(Accepted {
-                        assignment: *asg,
-                        config: cf,
-                        forces: outcome,
-                        terms,
-                        collision_pairs: cs,
-                    }),
-                ));
-            }
-        }
-    }
-    Ok((n, None))
+    Ok(configs)
 }
 
 /// Normal tolerance of the optimiser's touches (rad): a round link's side
