@@ -255,10 +255,17 @@ pub fn search(
                 not_tried: c.not_tried,
                 seconds: Some(c.seconds),
                 reasons,
-                note: (k == PALM).then(|| {
-                    "the hand stages run best first; their seconds are summed over threads"
-                        .to_string()
-                }),
+                note: match k {
+                    PALM => Some(
+                        "the hand stages run best first; their seconds are summed over threads"
+                            .to_string(),
+                    ),
+                    IK => Some(format!(
+                        "{} configurations from the palm poses that passed",
+                        c.configurations
+                    )),
+                    _ => None,
+                },
             }
         })
         .collect();
