@@ -4,8 +4,9 @@
 //! cargo run --release -p feelgrasp --example plan_demo -- OBJECT [GOAL] [HAND] [OVERSAMPLE]
 //! ```
 //!
-//! `OBJECT` is a built-in name (analysed at water density) or `sphere20k`
-//! (the benchmark's 20 480-triangle sphere, 6 cm, 400 kg/m^3); `GOAL` feel,
+//! `OBJECT` is a built-in name (analysed at water density), `sphere20k`
+//! (the benchmark's 20 480-triangle sphere, 6 cm, 400 kg/m^3) or
+//! `sphere:R` (radius R m, 400 kg/m^3); `GOAL` feel,
 //! hold or manipulate (default hold); `HAND` pamh or barrett (default
 //! pamh); `OVERSAMPLE` the planner's `oversample` (0: every candidate
 //! through every stage). Prints each stage's counts, seconds and commonest
@@ -27,6 +28,9 @@ fn main() {
     let start = std::time::Instant::now();
     let (mesh, density) = if name == "sphere20k" {
         (primitives::icosphere(0.03, 5).expect("sphere"), 400.0)
+    } else if let Some(r) = name.strip_prefix("sphere:") {
+        let r: f64 = r.parse().expect("a radius in metres");
+        (primitives::icosphere(r, 3).expect("sphere"), 400.0)
     } else {
         (builtins::builtin(name).expect("a built-in object"), 1000.0)
     };
