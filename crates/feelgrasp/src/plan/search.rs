@@ -221,7 +221,7 @@ pub fn search(
     };
     while next < limit && accepted.len() < target {
         let end = (next + CHUNK).min(limit);
-        let outs: Vec<Result<(Vec<Count>, Option<Accepted>)>> = assignments[next..end]
+        let outs: Vec<Result<(Vec<Count>, Vec<Accepted>)>> = assignments[next..end]
             .par_iter()
             .map(|a| try_assignment(ctx, &cases, a))
             .collect();
@@ -285,7 +285,7 @@ fn try_assignment(
     ctx: &SearchContext,
     cases: &[LoadCase],
     asg: &Assignment,
-) -> Result<(Vec<Count>, Option<Accepted>)> {
+) -> Result<(Vec<Count>, Vec<Accepted>)> {
     let mut n: Vec<Count> = vec![Count::default(); 6];
     let c = ctx.candidates;
     let pts: [Vector3<f64>; 3] = std::array::from_fn(|k| c[asg.tuple[k]].point);
@@ -328,7 +328,7 @@ fn try_assignment(
         n[PALM]
             .reasons
             .add("no palm pose above the table touches every contact");
-        return Ok((n, None));
+        return Ok((n, Vec::new()));
     }
     n[PALM].output = 1;
     // The hand stages on the palm poses in chunks: the first grasp found
@@ -353,12 +353,18 @@ fn try_assignment(
     };
     let limits = hand.limits();
     let total_poses = poses.len();
+    // Best first, one grasp per assignment, at most MAX_TRIES clearance
+    // checks; exhaustive (oversample 0), every configuration and every
+    // grasp it holds.
+    let exhaustive = ctx.cfg.oversample == 0;
+    let max_tries = if exhaustive { usize::MAX } else { MAX_TRIES };
+    let mut found: Vec<Accepted> = Vec::new();
     let mut tries = 0;
     let mut seen = 0;
     let mut rest = poses.into_iter();
     loop {
         let chunk: Vec<_> = rest.by_ref().take(POSE_CHUNK).collect();
-        if chunk.is_empty() || tries >= MAX_TRIES {
+        if chunk.is_empty() || tries >= max_tries {
             n[WORKSPACE].not_tried += total_poses - seen;
             break;
         }
@@ -372,7 +378,7 @@ fn try_assignment(
         // Clearance and forces, best joints first.
         let total = scored.len();
         for (k, (jt, cf, cs)) in scored.into_iter().enumerate() {
-            if tries >= MAX_TRIES {
+            if tries >= max_tries {
                 n[CLEAR].not_tried += total - k;
                 break;
             }
@@ -404,23 +410,23 @@ fn try_assignment(
                         force_margin: (outcome.margin() / span).clamp(0.0, 1.0),
                         ..asg.terms
                     };
-                    n[CLEAR].not_tried += total - k - 1;
-                    n[WORKSPACE].not_tried += total_poses - seen;
-                    return Ok((
-                        n,
-                        Some(Accepted {
-                            assignment: *asg,
-                            config: cf,
-                            forces: outcome,
-                            terms,
-                            collision_pairs: cs,
-                        }),
-                    ));
+                    found.push(Accepted {
+                        assignment: *asg,
+                        config: cf,
+                        forces: outcome,
+                        terms,
+                        collision_pairs: cs,
+                    });
+                    if !exhaustive {
+                        n[CLEAR].not_tried += total - k - 1;
+                        n[WORKSPACE].not_tried += total_poses - seen;
+                        return Ok((n, found));
+                    }
                 }
             }
         }
     }
-    Ok((n, None))
+    Ok((n, found))
 }
 
 /// Workspace, collision space and inverse kinematics on a chunk of palm
