@@ -310,3 +310,21 @@ fn the_plan_moves_with_the_mesh() {
         assert!((ga.verdict.margin - twin.verdict.margin).abs() < 1e-6);
     }
 }
+
+#[test]
+fn the_pamh_read_back_from_urdf_is_planned_by_the_optimiser() {
+    // Any hand from URDF: the PAMH written as URDF and side file and read
+    // back is a hand model like any other, planned by the optimiser (not
+    // the PAMH's closed form), and its grasps pass the same checks.
+    use feelgrasp::hand::urdf_in::{from_urdf, side_from_json};
+    use feelgrasp::hand::urdf_out::{to_side_file, to_urdf};
+    let pamh = Pamh::builtin();
+    let side = serde_json::to_string(&to_side_file(&pamh.model)).unwrap();
+    let hand = from_urdf(&to_urdf(&pamh.model), Some(&side_from_json(&side).unwrap())).unwrap();
+    let a = analysed(primitives::icosphere(0.03, 3).unwrap(), 400.0);
+    let mut cfg = PlanConfig::new(Goal::Feel);
+    cfg.timings = false;
+    let p = plan(&a, Gripper::Model(&hand), &cfg).unwrap();
+    assert!(!p.grasps.is_empty(), "{:?}", p.report.empty_because);
+    check_plan(&p, &a, &hand);
+}

@@ -98,9 +98,9 @@ pub struct SearchContext<'a> {
 /// ways), the third to the thumb.
 const PAMH_ORDERS: [[usize; 3]; 2] = [[1, 2, 0], [2, 1, 0]];
 
-/// Largest angle (rad) between a finger's pad normal and its contact's
-/// normal after the best common rotation, for an order of fingers to be
-/// kept (any hand but the PAMH).
+/// Largest angle (rad) between a finger's pad normal (joints at a quarter
+/// of their ranges) and its contact's normal after the best common
+/// rotation, for an order of fingers to be kept (any hand but the PAMH).
 const FACING_ANGLE: f64 = 1.0;
 
 /// The orders of fingers worth trying for tuple `t`.
@@ -114,7 +114,13 @@ pub fn assignments(
     match gripper {
         Gripper::Pamh(_) => PAMH_ORDERS.to_vec(),
         Gripper::Model(hand) => {
-            let q = hand.mid_joints();
+            // A quarter of every range: the open hand the optimiser also
+            // starts from (at mid-range curled fingers face the palm).
+            let q: Vec<f64> = hand
+                .limits()
+                .iter()
+                .map(|(lo, hi)| lo + 0.25 * (hi - lo))
+                .collect();
             let Ok(poses) = hand.link_poses(&q) else {
                 return Vec::new();
             };
