@@ -39,6 +39,27 @@ pub(crate) fn kabsch(
     (r, cb - r * ca)
 }
 
+/// The joints at `frac` of every range and the feet mid-pad; `poses` are
+/// the links' poses there.
+fn open_hand(
+    prob: &Problem,
+    frac: f64,
+    limits: &[(f64, f64)],
+    poses: &mut [Isometry3<f64>],
+) -> (Vec<f64>, Vec<f64>) {
+    let q0: Vec<f64> = limits
+        .iter()
+        .map(|(lo, hi)| lo + frac * (hi - lo))
+        .collect();
+    prob.hand.link_poses_into(&q0, poses);
+    let s0 = prob
+        .touch
+        .iter()
+        .map(|t| 0.5 * (t.s_range.0 + t.s_range.1))
+        .collect();
+    (q0, s0)
+}
+
 /// A start with the palm above the contacts facing down (the table's up
 /// `up`, object frame), turned about the vertical so that the pads (at
 /// `frac` of every joint range), seen from above, best match the contacts
@@ -50,16 +71,7 @@ pub(crate) fn start_from_above(
     up: &Vector3<f64>,
     poses: &mut [Isometry3<f64>],
 ) -> Option<State> {
-    let q0: Vec<f64> = limits
-        .iter()
-        .map(|(lo, hi)| lo + frac * (hi - lo))
-        .collect();
-    prob.hand.link_poses_into(&q0, poses);
-    let s0: Vec<f64> = prob
-        .touch
-        .iter()
-        .map(|t| 0.5 * (t.s_range.0 + t.s_range.1))
-        .collect();
+    let (q0, s0) = open_hand(prob, frac, limits, poses);
     let (e1, e2) = super::candidates::perpendiculars(up);
     // Palm-frame pad places, mirrored (the palm's z points down, so its
     // x-y plane seen from above is mirrored), and the contacts in (e1, e2).
@@ -125,16 +137,7 @@ pub(crate) fn start(
     limits: &[(f64, f64)],
     poses: &mut [Isometry3<f64>],
 ) -> Option<State> {
-    let q0: Vec<f64> = limits
-        .iter()
-        .map(|(lo, hi)| lo + frac * (hi - lo))
-        .collect();
-    prob.hand.link_poses_into(&q0, poses);
-    let s0: Vec<f64> = prob
-        .touch
-        .iter()
-        .map(|t| 0.5 * (t.s_range.0 + t.s_range.1))
-        .collect();
+    let (q0, s0) = open_hand(prob, frac, limits, poses);
     let pads: Vec<Vector3<f64>> = prob
         .touch
         .iter()

@@ -283,7 +283,7 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
     let mut assigned = 0;
     for (i, eps, terms) in &passed {
         let t = tuple_list[*i];
-        let list = super::search::assignments(gripper, &touch, &cands, &t, &on_table);
+        let list = super::search::assignments(gripper, &touch, &cands, &t);
         if list.is_empty() {
             st.reject("no finger order faces the contacts", 1);
         } else {

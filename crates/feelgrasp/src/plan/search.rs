@@ -41,6 +41,14 @@ pub struct Assignment {
     pub terms: ScoreTerms,
 }
 
+impl Assignment {
+    /// The tuple's contact index for the PAMH's finger 1, finger 2 and
+    /// thumb, in that order (the order of [`palm_poses`] and [`touch_at`]).
+    pub fn pamh_order(&self) -> [usize; 3] {
+        [1usize, 2, 0].map(|f| self.fingers.iter().position(|&x| x == f).unwrap_or(0))
+    }
+}
+
 /// A grasp that passed every stage.
 #[derive(Debug, Clone)]
 pub struct Accepted {
@@ -109,7 +117,6 @@ pub fn assignments(
     touch: &[Vec<Toucher>],
     c: &[Candidate],
     t: &Tuple,
-    _on_table: &Isometry3<f64>,
 ) -> Vec<[usize; 3]> {
     match gripper {
         Gripper::Pamh(_) => PAMH_ORDERS.to_vec(),
@@ -301,9 +308,7 @@ fn try_assignment(
     let poses: Vec<(Isometry3<f64>, Option<Configuration>)> =
         timed(&mut n[PALM], || match ctx.gripper {
             Gripper::Pamh(pamh) => {
-                // Finger 1, finger 2, thumb.
-                let by_finger =
-                    [1usize, 2, 0].map(|f| asg.fingers.iter().position(|&x| x == f).unwrap_or(0));
+                let by_finger = asg.pamh_order();
                 let fp = by_finger.map(|k| pts[k]);
                 let fnrm = by_finger.map(|k| nrm[k]);
                 palm_poses(pamh, &fp, &fnrm, ctx.radius, ctx.hull)
@@ -472,13 +477,12 @@ fn pose_chunk(
     n[IK].input += poses.len();
     let mut configs: Vec<(Configuration, usize)> = Vec::new();
     let ik_start = Instant::now();
+    let by_finger = asg.pamh_order();
+    let fp = by_finger.map(|k| pts[k]);
+    let fnrm = by_finger.map(|k| nrm[k]);
     for ((palm, conf), cs) in poses.into_iter().zip(pairs) {
         let found = match (ctx.gripper, conf) {
             (Gripper::Pamh(pamh), _) => {
-                let by_finger =
-                    [1usize, 2, 0].map(|f| asg.fingers.iter().position(|&x| x == f).unwrap_or(0));
-                let fp = by_finger.map(|k| pts[k]);
-                let fnrm = by_finger.map(|k| nrm[k]);
                 let mut list = touch_at(pamh, &palm, &fp, &fnrm)?;
                 // Touches back into the tuple's order.
                 for cf in &mut list {
