@@ -44,7 +44,7 @@ fn the_solved_family_holds_the_true_palm_pose() {
             points[k] = (truth * poses[sp.link] * Point3::from(sp.local)).coords;
             normals[k] = truth.rotation * (poses[sp.link].rotation * sp.normal.into_inner());
         }
-        let family = palm_poses(&pamh, &points, &normals, r, &[]);
+        let family = palm_poses(&pamh, &points, &normals, r);
         let best = family
             .iter()
             .map(|p| {

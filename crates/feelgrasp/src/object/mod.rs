@@ -32,6 +32,7 @@ pub mod curvature;
 mod error;
 mod hash;
 pub mod implicit;
+pub mod inside_cache;
 pub mod io;
 pub mod mass;
 mod mesh;

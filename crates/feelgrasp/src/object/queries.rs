@@ -21,6 +21,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::error::{ObjectError, Result};
+use super::inside_cache::{InsideCache, Known};
 use super::Mesh;
 
 fn pv(v: &Vector3<f64>) -> PVec {
@@ -90,6 +91,9 @@ impl SurfaceSample {
 pub struct MeshQuery {
     trimesh: TriMesh,
     normals: Vec<Vector3<f64>>,
+    /// The mesh's bounding box, and inside verdicts over it.
+    bounds: (Vector3<f64>, Vector3<f64>),
+    inside: InsideCache,
 }
 
 impl std::fmt::Debug for MeshQuery {
@@ -138,7 +142,15 @@ impl MeshQuery {
             }
         };
         let normals = (0..mesh.faces.len()).map(|f| mesh.face_normal(f)).collect();
-        Ok(MeshQuery { trimesh, normals })
+        let aabb = trimesh.local_aabb();
+        let bounds = (nv(aabb.mins), nv(aabb.maxs));
+        let inside = InsideCache::new(bounds.0, bounds.1);
+        Ok(MeshQuery {
+            trimesh,
+            normals,
+            bounds,
+            inside,
+        })
     }
 
     /// The parry triangle mesh itself (for shape-against-mesh queries; built
@@ -164,6 +176,22 @@ impl MeshQuery {
             point,
             signed_distance: if proj.is_inside { -d } else { d },
             face: face as usize,
+        }
+    }
+
+    /// Whether `p` is inside the object (the pseudo-normal test of
+    /// [`MeshQuery::closest_point`]; meaningful for a mesh built by
+    /// [`MeshQuery::new`]). Points outside the bounding box are outside, and
+    /// most others are answered from [`InsideCache`]'s grid.
+    pub fn contains(&self, p: &Vector3<f64>) -> bool {
+        let (lo, hi) = &self.bounds;
+        if (0..3).any(|k| !(p[k] >= lo[k] && p[k] <= hi[k])) {
+            return false;
+        }
+        match self.inside.lookup(p, |c| self.signed_distance(c)) {
+            Known::Inside => true,
+            Known::Outside => false,
+            Known::Ask => self.trimesh.contains_local_point(pv(p)),
         }
     }
 

@@ -52,7 +52,8 @@ pub fn open_hand(hand: &HandModel, q: &[f64], share: f64) -> Result<Vec<f64>> {
 }
 
 /// The first preshape of [`OPENINGS`] whose closing path to configuration
-/// `c` is clear, or why none is.
+/// `c` is clear, or why none is; `c` must have passed the clearance stage
+/// ([`super::grasp_check::clearance_fault`]) at `tolerance`.
 pub fn approach(
     clear: &HandClearance,
     c: &Configuration,
@@ -60,16 +61,19 @@ pub fn approach(
     on_table: &Isometry3<f64>,
     tolerance: f64,
 ) -> Result<std::result::Result<Vec<f64>, &'static str>> {
-    // The table raised by the clearance: links must stay above it.
+    // The grasp itself has passed the clearance stage (the object, the
+    // table and the hand itself at `tolerance`); here its links must also
+    // stay TABLE_CLEARANCE above the table.
+    if !clear.clear_of_table(&c.joints, &c.palm, on_table, TABLE_CLEARANCE - tolerance)? {
+        return Ok(Err("a link is within 0.5 mm of the table"));
+    }
+    // The table raised by the clearance for the path.
     let raised = Translation3::new(0.0, 0.0, -TABLE_CLEARANCE) * on_table;
     let scene = Scene {
         palm_pose: c.palm,
         object: Some(object),
         resting_pose: Some(raised),
     };
-    if clear.verdict(&c.joints, &scene, tolerance)?.is_some() {
-        return Ok(Err("a link is within 0.5 mm of the table"));
-    }
     let hand = clear.hand();
     let touching: Vec<usize> = c.touches.iter().map(|t| t.link).collect();
     if !clear.links_clear_of_object(&c.joints, &c.palm, object, &touching, OBJECT_CLEARANCE)? {

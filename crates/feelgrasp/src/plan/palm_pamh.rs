@@ -69,14 +69,14 @@ fn circles_meet(a: [f64; 2], b: [f64; 2], rad: f64) -> Vec<[f64; 2]> {
 
 /// The palm poses of the family for contacts touched by finger 1, finger 2
 /// and the thumb (object frame, inward normals), palm poses in the object
-/// frame; `hull` is the object's convex hull's vertices: poses whose palm
-/// plate would hold one of them are dropped.
+/// frame. The search drops those whose palm plate would hold a vertex of
+/// the object's hull ([`palm_holds_vertex`]) after the cheaper workspace
+/// test.
 pub fn palm_poses(
     pamh: &Pamh,
     points: &[Vector3<f64>; 3],
     normals: &[Vector3<f64>; 3],
     r: f64,
-    hull: &[Vector3<f64>],
 ) -> Vec<Isometry3<f64>> {
     let prm = &pamh.params;
     let [l1, l2, l3] = prm.digit_lengths;
@@ -143,10 +143,7 @@ pub fn palm_poses(
             }
             for pq in places {
                 let o = y * pq[0] + z * pq[1] + x * (feet[0].dot(&x) - plane_x);
-                let palm = Isometry3::from_parts(Translation3::from(o), rot);
-                if !palm_holds_vertex(pamh, &palm, hull) {
-                    out.push(palm);
-                }
+                out.push(Isometry3::from_parts(Translation3::from(o), rot));
             }
         }
     }
@@ -155,11 +152,13 @@ pub fn palm_poses(
 
 /// Whether a hull vertex lies inside the palm plate at `palm` (a cheap
 /// necessary test; the clearance stage checks the true mesh).
-fn palm_holds_vertex(pamh: &Pamh, palm: &Isometry3<f64>, hull: &[Vector3<f64>]) -> bool {
+pub fn palm_holds_vertex(pamh: &Pamh, palm: &Isometry3<f64>, hull: &[Vector3<f64>]) -> bool {
     let inv = palm.inverse();
+    // The rotation as a matrix: nine products per vertex.
+    let (r, t) = (inv.rotation.to_rotation_matrix(), inv.translation.vector);
     let rad = pamh.params.palm_radius;
     hull.iter().any(|v| {
-        let l = inv * Point3::from(*v);
+        let l = r * v + t;
         l.z < -1e-4 && l.x >= 0.0 && l.x * l.x + l.y * l.y < rad * rad
     })
 }

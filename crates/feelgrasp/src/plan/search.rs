@@ -19,7 +19,7 @@ use super::grasp_check::{
     LoadCase,
 };
 use super::palm_fit::{fit, Toucher};
-use super::palm_pamh::{palm_poses, touch_at};
+use super::palm_pamh::{palm_holds_vertex, palm_poses, touch_at};
 use super::ranking::{centre_term, epsilon_term, novelty_term, ScoreTerms};
 use super::report::{Reason, ReasonCounts, StageReport};
 use super::restraint_stage::{plan_restraint_test, RestraintVerdict};
@@ -349,7 +349,7 @@ fn try_assignment(
                 let by_finger = asg.pamh_order();
                 let fp = by_finger.map(|k| pts[k]);
                 let fnrm = by_finger.map(|k| nrm[k]);
-                palm_poses(pamh, &fp, &fnrm, ctx.radius, ctx.hull)
+                palm_poses(pamh, &fp, &fnrm, ctx.radius)
                     .into_iter()
                     .filter(|p| (ctx.on_table * p).translation.vector.z > 0.0)
                     .map(Seed::Solved)
@@ -589,19 +589,37 @@ fn pose_chunk(
 ) -> Result<Vec<(Configuration, usize, Option<Made>)>> {
     n[WORKSPACE].input += poses.len();
     let before = poses.len();
+    let mut held = 0;
     let poses: Vec<Seed> = timed(&mut n[WORKSPACE], || {
         poses
             .into_iter()
             .filter(|s| {
                 matches!(s, Seed::Closing(_)) || in_workspace(ctx.workspace, s.palm(), feet)
             })
+            .filter(|s| {
+                // The PAMH's solved palm poses: the palm plate must not
+                // hold the object (a quick test on the hull's vertices).
+                let holds = match (ctx.gripper, s) {
+                    (Gripper::Pamh(pamh), Seed::Solved(palm)) => {
+                        palm_holds_vertex(pamh, palm, ctx.hull)
+                    }
+                    _ => false,
+                };
+                held += usize::from(holds);
+                !holds
+            })
             .collect()
     });
     n[WORKSPACE].output += poses.len();
-    for _ in 0..before - poses.len() {
+    for _ in 0..before - poses.len() - held {
         n[WORKSPACE]
             .reasons
             .add("a contact outside its finger's workspace (eqs. 5-7)");
+    }
+    for _ in 0..held {
+        n[WORKSPACE]
+            .reasons
+            .add("the palm plate would hold the object");
     }
     n[CSPACE].input += poses.len();
     let pairs: Vec<usize> = timed(&mut n[CSPACE], || {

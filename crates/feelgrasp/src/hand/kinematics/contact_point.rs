@@ -21,10 +21,10 @@
 //! with its outward normal equal to `n`, so a fingertip cap's core end
 //! stands at `p - r n`, outside the object.
 
-use nalgebra::{Point3, Unit, Vector3};
+use nalgebra::{Isometry3, Point3, Unit, Vector3};
 
 use crate::hand::error::{HandError, Result};
-use crate::hand::model::{HandModel, Shape};
+use crate::hand::model::{HandModel, JointKind, Shape};
 
 /// A point on a link's collision surface with the outward normal there.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,6 +108,24 @@ fn tilt(
 }
 
 impl HandModel {
+    /// The pose of link `to` in the frame of link `from` when `to` hangs
+    /// from `from` through fixed joints only (the identity when they are
+    /// the same link); `None` otherwise.
+    pub(crate) fn fixed_offset(&self, from: usize, to: usize) -> Option<Isometry3<f64>> {
+        let mut offset = Isometry3::identity();
+        let mut cur = to;
+        while cur != from {
+            let k = self.parent_joint.get(cur).copied().flatten()?;
+            let j = &self.joints[k];
+            if j.kind != JointKind::Fixed {
+                return None;
+            }
+            offset = j.origin * offset;
+            cur = j.parent;
+        }
+        Some(offset)
+    }
+
     /// The fingertip cap of `finger`: the end nearest the fingertip of a
     /// capsule or sphere of the last digit's link.
     pub fn tip_cap(&self, finger: usize) -> Result<TipCap> {
@@ -119,15 +137,23 @@ impl HandModel {
                 name: finger.to_string(),
             })?;
         let link = *f.digits.last().unwrap_or(&f.tip_link);
-        // The fingertip in the digit's frame: the joints between them are fixed.
-        if self.chain_dofs(link) != self.chain_dofs(f.tip_link) {
-            return Err(HandError::Invalid(format!(
-                "finger {}: the fingertip moves against its last digit",
-                f.name
-            )));
-        }
-        let poses = self.link_poses(&self.mid_joints())?;
-        let tip = poses[link].inverse() * poses[f.tip_link] * Point3::from(f.tip_point);
+        // The fingertip in the digit's frame: the joints between them are
+        // fixed (the common case, read off the joint origins), or move
+        // only with the digit's own joints (posed at mid range).
+        let offset = match self.fixed_offset(link, f.tip_link) {
+            Some(offset) => offset,
+            None => {
+                if self.chain_dofs(link) != self.chain_dofs(f.tip_link) {
+                    return Err(HandError::Invalid(format!(
+                        "finger {}: the fingertip moves against its last digit",
+                        f.name
+                    )));
+                }
+                let poses = self.link_poses(&self.mid_joints())?;
+                poses[link].inverse() * poses[f.tip_link]
+            }
+        };
+        let tip = offset * Point3::from(f.tip_point);
         let mut best: Option<(f64, TipCap)> = None;
         for s in &self.links[link].shapes {
             let cands = match s {
@@ -184,8 +210,13 @@ impl HandModel {
         if self.links[p.link].shapes.is_empty() && p.link == f.tip_link {
             // A fingertip pad: laid on the cap, along and across.
             let cap = self.tip_cap(p.finger)?;
-            let poses = self.link_poses(&self.mid_joints())?;
-            let rel = (poses[cap.link].inverse() * poses[p.link]).rotation;
+            let rel = match self.fixed_offset(cap.link, p.link) {
+                Some(offset) => offset.rotation,
+                None => {
+                    let poses = self.link_poses(&self.mid_joints())?;
+                    (poses[cap.link].inverse() * poses[p.link]).rotation
+                }
+            };
             let r = cap.radius;
             let d = rel * tilt(&n, &along, &across, u * hl / r, v * hw / r);
             return cap.point(&d).ok_or_else(|| {

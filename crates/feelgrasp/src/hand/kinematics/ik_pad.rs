@@ -205,8 +205,13 @@ impl Pamh {
             ..*req
         };
         let cap = m.tip_cap(req.finger)?;
-        let poses = m.link_poses(&m.mid_joints())?;
-        let rel: Isometry3<f64> = poses[pd.link].inverse() * poses[cap.link];
+        let rel: Isometry3<f64> = match m.fixed_offset(cap.link, pd.link) {
+            Some(offset) => offset.inverse(),
+            None => {
+                let poses = m.link_poses(&m.mid_joints())?;
+                poses[pd.link].inverse() * poses[cap.link]
+            }
+        };
         let (nrm, al) = (pd.normal.into_inner(), pd.along.into_inner());
         let ac = nrm.cross(&al);
         let to_uv = |s: &mut SurfaceSolution| -> bool {

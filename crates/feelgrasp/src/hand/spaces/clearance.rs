@@ -445,6 +445,35 @@ impl HandClearance {
 }
 
 impl HandClearance {
+    /// Whether every link with geometry stays at least `height` above the
+    /// table (the object resting at `resting_pose` on it) with the palm at
+    /// `palm_pose` (object frame): the verdict's table test alone.
+    pub fn clear_of_table(
+        &self,
+        q: &[f64],
+        palm_pose: &Isometry3<f64>,
+        resting_pose: &Isometry3<f64>,
+        height: f64,
+    ) -> Result<bool> {
+        if !height.is_finite() {
+            return Err(HandError::BadArgument(format!(
+                "table height must be finite, got {height}"
+            )));
+        }
+        let poses = self.hand.link_poses(q)?;
+        let inv = resting_pose.inverse();
+        let (origin, up) = (inv.translation.vector, inv.rotation * Vector3::z());
+        for (l, shapes) in self.shapes.iter().enumerate() {
+            let w = palm_pose * poses[l];
+            for s in shapes {
+                if table_separation(&w, s, &origin, &up)?.signed_distance < height {
+                    return Ok(false);
+                }
+            }
+        }
+        Ok(true)
+    }
+
     /// Whether every link with geometry, bar the links `skip`, stays at
     /// least `margin` off the object (`object` built with
     /// [`MeshQuery::new`]) with the palm at `palm_pose` (object frame): the

@@ -5,7 +5,7 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::math::Pose;
-use parry3d_f64::query::{ClosestPoints, PointQuery};
+use parry3d_f64::query::ClosestPoints;
 
 use crate::hand::collision::{guarded, nv, parry_separation, pv, to_pose, LinkShape, Separation};
 use crate::hand::error::{HandError, Result};
@@ -42,7 +42,7 @@ fn mesh_closest(
 }
 
 fn inside(mesh: &MeshQuery, p: &Vector3<f64>) -> bool {
-    mesh.trimesh().contains_local_point(pv(p))
+    mesh.contains(p)
 }
 
 /// The deepest point of the core segment `a b` in the object: the smallest
@@ -224,10 +224,7 @@ pub(crate) fn object_penetrates(
         let (a, b) = ((w * Point3::from(a)).coords, (w * Point3::from(b)).coords);
         // The core's exact distance to the surface (closed-form triangle
         // distances down the mesh's tree).
-        let near = match crate::hand::segment_mesh::segment_mesh_closest(mesh, &a, &b) {
-            Some((p, q)) => (q - p).norm() < r - tol,
-            None => false,
-        };
+        let near = crate::hand::segment_mesh::segment_mesh_within(mesh, &a, &b, r - tol);
         return Ok(near || inside(mesh, &(0.5 * (a + b))));
     }
     let pose = to_pose(&(w * s.local));

@@ -5,7 +5,7 @@
 //! by three orders of magnitude with the pose; this one is steady.
 
 use nalgebra::Vector3;
-use parry3d_f64::partitioning::BvhLeafCost;
+use parry3d_f64::partitioning::{BvhLeafCost, BvhNode, TraversalAction};
 
 use crate::hand::collision::{nv, segment_segment_closest};
 use crate::object::queries::MeshQuery;
@@ -112,6 +112,53 @@ impl BvhLeafCost for Pair {
     }
 }
 
+/// A lower bound on the distance from segment `p q` (its box `lo hi`) to a
+/// node's box: the larger of the gap between the two boxes and the
+/// distance from the node's centre less its half diagonal.
+fn node_bound(
+    node: &BvhNode,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    lo: &Vector3<f64>,
+    hi: &Vector3<f64>,
+) -> f64 {
+    let (mn, mx) = (nv(node.mins()), nv(node.maxs()));
+    let gap = (mn - hi).sup(&(lo - mx)).sup(&Vector3::zeros());
+    let centre = (mn + mx) * 0.5;
+    let half_diagonal = 0.5 * (mx - mn).norm();
+    let around = crate::hand::workspace::segment_distance(&centre, p, q) - half_diagonal;
+    gap.norm().max(around)
+}
+
+/// Whether segment `p q` comes closer than `d` to the mesh: some triangle
+/// at a distance below `d`. The answer of [`segment_mesh_closest`]'s
+/// distance `< d`, found by a descent that skips every node farther than
+/// `d` and stops at the first triangle within it, so a segment far from
+/// the surface costs a few boxes and one near it a few triangles.
+pub fn segment_mesh_within(mesh: &MeshQuery, p: &Vector3<f64>, q: &Vector3<f64>, d: f64) -> bool {
+    if d.is_nan() || d <= 0.0 {
+        return false;
+    }
+    let (lo, hi) = (p.inf(q), p.sup(q));
+    let tm = mesh.trimesh();
+    let mut found = false;
+    tm.bvh().traverse(|node| {
+        if node_bound(node, p, q, &lo, &hi) >= d {
+            return TraversalAction::Prune;
+        }
+        if let Some(leaf) = node.leaf_data() {
+            let t = tm.triangle(leaf);
+            let (s, m) = segment_triangle_closest(p, q, &nv(t.a), &nv(t.b), &nv(t.c));
+            if (s - m).norm_squared() < d * d {
+                found = true;
+                return TraversalAction::EarlyExit;
+            }
+        }
+        TraversalAction::Continue
+    });
+    found
+}
+
 /// The closest points of segment `p q` and the mesh, `(on segment, on
 /// mesh)`; `None` for a mesh with no triangles.
 pub fn segment_mesh_closest(
@@ -124,17 +171,7 @@ pub fn segment_mesh_closest(
     let tm = mesh.trimesh();
     let found = tm.bvh().find_best(
         f64::MAX,
-        |node, _| {
-            // Two lower bounds on the distance from the segment to the
-            // node's box: the gap between the segment's box and it, and the
-            // distance from its centre less its half diagonal.
-            let (mn, mx) = (nv(node.mins()), nv(node.maxs()));
-            let gap = (mn - hi).sup(&(lo - mx)).sup(&Vector3::zeros());
-            let centre = (mn + mx) * 0.5;
-            let half_diagonal = 0.5 * (mx - mn).norm();
-            let around = crate::hand::workspace::segment_distance(&centre, p, q) - half_diagonal;
-            gap.norm().max(around)
-        },
+        |node, _| node_bound(node, p, q, &lo, &hi),
         |leaf, _| {
             let t = tm.triangle(leaf);
             let (s, m) = segment_triangle_closest(p, q, &nv(t.a), &nv(t.b), &nv(t.c));

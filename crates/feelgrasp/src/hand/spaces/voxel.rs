@@ -33,11 +33,12 @@ impl Lattice {
     pub fn cell(&self, p: &Vector3<f64>) -> Option<[usize; 3]> {
         let mut out = [0usize; 3];
         for a in 0..3 {
-            let f = ((p[a] - self.origin[a]) / self.res + 0.5).floor();
-            if !(f >= 0.0 && f < self.dims[a] as f64) {
+            let t = (p[a] - self.origin[a]) / self.res + 0.5;
+            // For t >= 0 the cast is the floor (and cheaper than calling it).
+            if !(t >= 0.0 && t < self.dims[a] as f64) {
                 return None;
             }
-            out[a] = f as usize;
+            out[a] = t as usize;
         }
         Some(out)
     }
