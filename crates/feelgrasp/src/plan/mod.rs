@@ -60,6 +60,7 @@ pub mod self_collision;
 pub mod span;
 pub mod touch;
 pub mod tuples;
+pub mod workspace_cache;
 
 pub use config::{FeltRegion, FreeRegion, PlanConfig, Weights};
 pub use error::PlanError;

@@ -190,13 +190,13 @@ fn cap_may_reach(pamh: &Pamh, finger: usize, e: &Vector3<f64>) -> bool {
 /// Up to two best ways for one finger to touch `(p, n)` (palm frame): each
 /// pad anywhere on its face, and the fingertip cap. Ranked by how central
 /// the touching point is on its pad (the cap counts as a pad's rim).
-fn finger_touches(
-    pamh: &Pamh,
+fn finger_touches<'a>(
+    pamh: &'a Pamh,
     finger: usize,
     p: &Vector3<f64>,
     n: &Vector3<f64>,
     rest: &[f64],
-) -> Result<Vec<(f64, SurfaceSolution, String, usize)>> {
+) -> Result<Vec<(f64, SurfaceSolution, &'a str, usize)>> {
     let m = &pamh.model;
     let req = SurfaceRequest::new(finger, SurfaceSpot::Tip, *p, *n);
     let mut found = Vec::new();
@@ -207,14 +207,14 @@ fn finger_touches(
         if let SurfaceAnswer::Reached(sols) = pamh.ik_pad_face(&req, k, rest)? {
             for s in sols {
                 let [u, v] = s.uv.unwrap_or([0.0, 0.0]);
-                found.push((u.abs() + v.abs(), s, pad.name.clone(), pad.digit));
+                found.push((u.abs() + v.abs(), s, pad.name.as_str(), pad.digit));
             }
         }
     }
     if cap_may_reach(pamh, finger, &(p - n * pamh.params.half_thickness)) {
         if let SurfaceAnswer::Reached(sols) = pamh.ik_surface_with(&req, rest, false)? {
             for s in sols {
-                found.push((1.5, s, "tip".to_string(), 3));
+                found.push((1.5, s, "tip", 3));
             }
         }
     }
@@ -238,7 +238,7 @@ pub fn touch_at(
     let rest = m.mid_joints();
     // Finger 1, finger 2, thumb.
     let fingers = [1usize, 2, THUMB];
-    let mut per: Vec<Vec<(f64, SurfaceSolution, String, usize)>> = vec![Vec::new(); 3];
+    let mut per: Vec<Vec<(f64, SurfaceSolution, &str, usize)>> = vec![Vec::new(); 3];
     // The thumb first: it is the likeliest to fail.
     for k in [2, 0, 1] {
         let p = (inv * Point3::from(points[k])).coords;
@@ -273,7 +273,7 @@ pub fn touch_at(
                 finger: fingers[k],
                 link: s.point.link,
                 local: s.point.local,
-                spot: spot.clone(),
+                spot: spot.to_string(),
                 digit: *digit,
             });
         }

@@ -23,7 +23,6 @@ use super::span::hand_span;
 use super::tuples::{pair_angle, tuples, TupleLimits};
 use super::Gripper;
 use crate::hand::clearance::HandClearance;
-use crate::hand::workspace::Workspace;
 use crate::object::queries::MeshQuery;
 use crate::object::resting::convex_hull;
 use crate::object::Analysis;
@@ -300,7 +299,7 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
     stages.push(st.finish());
 
     // 6-10. The hand stages, best first.
-    let workspace = Workspace::compute(hand, cfg.workspace_resolution)?;
+    let workspace = super::workspace_cache::workspace_for(hand, cfg.workspace_resolution)?;
     let allowed = super::self_collision::built_in_contacts(hand, cfg.seed)?;
     let pairs: Vec<(&str, &str)> = allowed
         .iter()

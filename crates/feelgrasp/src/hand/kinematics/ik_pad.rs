@@ -91,13 +91,16 @@ impl Pamh {
         let p = &self.params;
         let s_c = (pd.center - a).dot(&e);
         let foot = req.contact - n * r;
-        let mut psis = vec![0.0];
-        if i == 0 {
+        let thumb_psis: [f64; 2];
+        let psis: &[f64] = if i == 0 {
             let phi_f = foot.y.atan2(foot.x);
-            psis = vec![wrap(phi_f), wrap(phi_f + std::f64::consts::PI)];
-        }
+            thumb_psis = [wrap(phi_f), wrap(phi_f + std::f64::consts::PI)];
+            &thumb_psis
+        } else {
+            &[0.0]
+        };
         let mut sols: Vec<SurfaceSolution> = Vec::new();
-        for (pb, psi) in psis.into_iter().enumerate() {
+        for (pb, &psi) in psis.iter().enumerate() {
             if i == 0 && !within(psi, p.thumb_range) {
                 continue;
             }
@@ -116,12 +119,15 @@ impl Pamh {
             let big_phi = nl.y.atan2(nl.x) - normal_l.y.atan2(normal_l.x);
             let g2 = Vector2::new(fl.x, fl.y);
             let (a2, e2) = (Vector2::new(a.x, a.y), Vector2::new(e.x, e.y));
-            let mut cands: Vec<(f64, f64, f64, i8)> = Vec::new();
+            // At most two candidates (s, theta2, theta3, elbow).
+            let mut cands = [(0.0, 0.0, 0.0, 0i8); 2];
+            let mut count = 0;
             if digit == 2 {
                 let loc = rot2(-big_phi, g2) - a2;
                 let s = loc.dot(&e2);
                 let t3 = 0.0f64.clamp(p.theta3_range[0], p.theta3_range[1]);
-                cands.push((s, wrap(big_phi), t3, 1));
+                cands[0] = (s, wrap(big_phi), t3, 1);
+                count = 1;
             } else {
                 let l2 = p.digit_lengths[1];
                 let g = g2 - rot2(big_phi, a2);
@@ -137,10 +143,11 @@ impl Pamh {
                     let s = ge + sgn * root;
                     let j = g - ee * s;
                     let t2 = j.y.atan2(j.x);
-                    cands.push((s, wrap(t2), wrap(big_phi - t2), elbow));
+                    cands[count] = (s, wrap(t2), wrap(big_phi - t2), elbow);
+                    count += 1;
                 }
             }
-            for (s, t2, t3, elbow) in cands {
+            for &(s, t2, t3, elbow) in &cands[..count] {
                 let u = (s - s_c) / pd.half_size[0];
                 let ok = u.abs() <= 1.0 + 1e-9
                     && v.abs() <= 1.0 + 1e-9

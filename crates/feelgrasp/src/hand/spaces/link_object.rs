@@ -208,8 +208,10 @@ fn contact_with_mesh(pose: &Pose, s: &LinkShape, mesh: &MeshQuery) -> Result<Sep
 /// penetrates deeper than `tol` exactly when its core comes within `r -
 /// tol` of the surface or lies inside, so the core's exact distance to
 /// the surface is compared with `r - tol` and, when it is farther, one
-/// core point is tested for being inside. Other
-/// shapes are measured when they meet the surface or lie inside.
+/// core point is tested for being inside. Other shapes are cleared by
+/// their bounding ball when it stays off the surface and outside, and
+/// are otherwise measured (always, for a negative `tol`, a margin off
+/// the surface) when they meet the surface or lie inside.
 pub(crate) fn object_penetrates(
     w: &Isometry3<f64>,
     s: &LinkShape,
@@ -227,7 +229,35 @@ pub(crate) fn object_penetrates(
         let near = crate::hand::segment_mesh::segment_mesh_within(mesh, &a, &b, r - tol);
         return Ok(near || inside(mesh, &(0.5 * (a + b))));
     }
+    // A quick way out: the shape's bounding ball (centre `c`, radius `R`)
+    // farther than `R` (and the margin, for a negative `tol`) from the
+    // surface, with its centre outside, keeps the whole shape out.
+    let ball = s.shape.0.compute_local_bounding_sphere();
+    let c = (w * s.local * Point3::from(nv(ball.center))).coords;
+    let reach = ball.radius + (-tol).max(0.0);
+    if !crate::hand::segment_mesh::segment_mesh_within(mesh, &c, &c, reach) && !inside(mesh, &c) {
+        return Ok(false);
+    }
     let pose = to_pose(&(w * s.local));
+    if tol < 0.0 {
+        // A margin off the surface: no surface point within the margin
+        // (a descent pruned at the margin) and the centre outside keep
+        // the shape out; otherwise it is measured.
+        let cp = guarded("link-object distance", || {
+            parry3d_f64::query::closest_points(
+                &pose,
+                s.shape.0.as_ref(),
+                &Pose::IDENTITY,
+                mesh.trimesh(),
+                -tol,
+            )
+            .ok()
+        })?;
+        return match cp {
+            ClosestPoints::Disjoint if !inside(mesh, &c) => Ok(false),
+            _ => exact(),
+        };
+    }
     let meets = guarded("link-object intersection", || {
         parry3d_f64::query::intersection_test(
             &pose,
