@@ -101,6 +101,10 @@ fn the_cached_inside_test_agrees_with_the_exact_one_in_any_order() {
                     .contains_local_point(PVec::new(p.x, p.y, p.z))
             })
             .collect();
+        // The pseudo-normal test is the signed distance's sign.
+        for (p, t) in points.iter().zip(&truth) {
+            assert_eq!(exact.signed_distance(p) < 0.0, *t, "sign at {p:?}");
+        }
         let inside = truth.iter().filter(|&&t| t).count();
         assert!(inside > 200 && inside < 3800, "{inside} of 4000 inside");
         // Forwards, then backwards on a fresh cache: the same answers.

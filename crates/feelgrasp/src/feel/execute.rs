@@ -21,11 +21,12 @@ use nalgebra::Isometry3;
 use serde::Serialize;
 
 use super::taxels::{
-    finger_force_and_clearance, read_finger_taxels, read_taxels, SkinModel, TaxelReading,
+    finger_force, finger_force_and_clearance, read_finger_taxels, read_taxels, SkinModel,
+    TaxelReading,
 };
 use crate::hand::collision::{prepare_links, LinkShape};
 use crate::hand::error::{HandError, Result};
-use crate::hand::link_object::object_separation;
+use crate::hand::link_object::{object_penetrates, object_separation};
 use crate::hand::model::HandModel;
 use crate::object::queries::MeshQuery;
 
@@ -162,18 +163,31 @@ impl Runner<'_> {
         Ok((deepest, smallest, touching))
     }
 
+    /// Whether a link of finger `f` goes deeper than `depth` into the
+    /// object at `q` (the clearance verdict's test: no distance measured).
+    fn penetrates(&self, q: &[f64], f: usize, depth: f64) -> Result<bool> {
+        let poses = self.hand.link_poses(q)?;
+        for l in self.hand.finger_links(f) {
+            let w = self.palm * poses[l];
+            for s in &self.shapes[l] {
+                if object_penetrates(&w, s, self.object, depth)? {
+                    return Ok(true);
+                }
+            }
+        }
+        Ok(false)
+    }
+
     /// Whether finger `f` touches the object at `q`: a link in it, or a
     /// taxel reading (the planar arrays stand a little off the round
     /// digits at their sides, so the skin can meet the object first).
     fn touches(&self, q: &[f64], f: usize) -> Result<bool> {
-        Ok(self.depth(q, f)?.0 > 0.0 || self.skin(q, f)?.0 > 0.0)
-    }
-
-    /// The force finger `f`'s taxels read at `q` and the skin's clearance
-    /// ([`finger_force_and_clearance`]).
-    fn skin(&self, q: &[f64], f: usize) -> Result<(f64, f64)> {
+        if self.penetrates(q, f, 0.0)? {
+            return Ok(true);
+        }
         let o = self.opts;
-        finger_force_and_clearance(self.hand, q, &self.palm, self.object, &o.skin, o.seed, f)
+        let force = finger_force(self.hand, q, &self.palm, self.object, &o.skin, o.seed, f)?;
+        Ok(force > 0.0)
     }
 
     /// The force finger `f`'s taxels read at `q` (N).
@@ -284,7 +298,7 @@ impl Runner<'_> {
                 hi = Some(s);
                 break;
             }
-            if self.depth(&q, f)?.0 > self.opts.max_depth {
+            if self.penetrates(&q, f, self.opts.max_depth)? {
                 break;
             }
             lo = s;

@@ -22,6 +22,7 @@ use serde::Serialize;
 
 use crate::hand::error::{HandError, Result};
 use crate::hand::model::HandModel;
+use crate::hand::segment_mesh::segment_mesh_within;
 use crate::object::queries::MeshQuery;
 
 /// The skin over the taxels.
@@ -169,6 +170,31 @@ pub fn finger_force_and_clearance(
     Ok((r.iter().map(|t| t.force).sum(), 0.0))
 }
 
+/// The force of [`finger_force_and_clearance`] alone (N): zero when every
+/// taxel of the finger is clear of the object by its half diagonal (found
+/// without measuring distances), else the readings' sum.
+pub fn finger_force(
+    hand: &HandModel,
+    q: &[f64],
+    palm: &Isometry3<f64>,
+    object: &MeshQuery,
+    skin: &SkinModel,
+    seed: u64,
+    finger: usize,
+) -> Result<f64> {
+    let links = hand.link_poses(q)?;
+    let all_clear = hand.taxels.iter().filter(|t| t.finger == finger).all(|t| {
+        let c = (palm * (links[t.link] * Point3::from(t.position))).coords;
+        let half_diagonal = 0.5 * (t.size[0].powi(2) + t.size[1].powi(2)).sqrt();
+        !segment_mesh_within(object, &c, &c, half_diagonal) && !object.contains(&c)
+    });
+    if all_clear {
+        return Ok(0.0);
+    }
+    let r = read_finger_taxels(hand, q, palm, object, skin, seed, finger)?;
+    Ok(r.iter().map(|t| t.force).sum())
+}
+
 fn read_some(
     hand: &HandModel,
     q: &[f64],
@@ -210,14 +236,22 @@ fn read_some(
         // the taxel's half diagonal has every sample outside.
         let (mut sum, mut lit) = (0.0, 0.0);
         let half_diagonal = 0.5 * (t.size[0].powi(2) + t.size[1].powi(2)).sqrt();
-        let clear = object.signed_distance(&(palm * centre).coords) > half_diagonal;
+        // (No surface within the half diagonal, found by a pruned descent,
+        // and the centre outside.)
+        let c = (palm * centre).coords;
+        let clear = !segment_mesh_within(object, &c, &c, half_diagonal) && !object.contains(&c);
         for i in 0..if clear { 0 } else { n } {
             for j in 0..n {
                 let u = ((i as f64 + 0.5) / n as f64 - 0.5) * t.size[0];
                 let v = ((j as f64 + 0.5) / n as f64 - 0.5) * t.size[1];
                 let s = t.position + local_a * u + local_b * v;
                 let in_object = palm * (link * Point3::from(s));
-                let depth = (-object.signed_distance(&in_object.coords)).max(0.0);
+                // A sample outside has no depth (found without a distance).
+                let depth = if object.contains(&in_object.coords) {
+                    (-object.signed_distance(&in_object.coords)).max(0.0)
+                } else {
+                    0.0
+                };
                 sum += depth;
                 if depth > 0.0 {
                     lit += 1.0;

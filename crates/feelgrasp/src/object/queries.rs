@@ -200,9 +200,10 @@ impl MeshQuery {
         self.closest_point(p).signed_distance
     }
 
-    /// Unsigned distance from `p` to the surface.
+    /// Unsigned distance from `p` to the surface (parry's gives it negative
+    /// inside a mesh with pseudo-normals; this one never does).
     pub fn distance(&self, p: &Vector3<f64>) -> f64 {
-        self.trimesh.distance_to_local_point(pv(p), false)
+        self.trimesh.distance_to_local_point(pv(p), false).abs()
     }
 
     /// The first hit of the ray `origin + t dir`, `0 <= t <= max_t`.

@@ -98,7 +98,10 @@ fn guarded<T>(what: &str, f: impl FnOnce() -> Result<T, LearnError>) -> Result<T
 
 fn mean_distance(from: &Mesh, to: &MeshQuery, n: usize, seed: u64) -> f64 {
     let s = sample_surface(from, n, seed);
-    let total: f64 = s.par_iter().map(|x| to.distance(&x.point).abs()).sum();
+    // Distances in parallel, summed in order: the same total on any
+    // number of threads.
+    let d: Vec<f64> = s.par_iter().map(|x| to.distance(&x.point)).collect();
+    let total: f64 = d.iter().sum();
     total / s.len().max(1) as f64
 }
 
