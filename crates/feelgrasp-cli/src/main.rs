@@ -41,6 +41,8 @@ enum Command {
     Batch(Box<cmd::batch::BatchArgs>),
     /// Join the folders of batch shards into one.
     Merge(cmd::merge::MergeArgs),
+    /// Write a plan as one self-contained 3-D HTML page: object, hand at each grasp, contacts, taxels, funnel.
+    View(cmd::view::ViewArgs),
 }
 
 fn main() -> ExitCode {
@@ -65,6 +67,7 @@ fn main() -> ExitCode {
         Command::Feel(args) => cmd::feel::run(*args),
         Command::Batch(args) => cmd::batch::run(*args),
         Command::Merge(args) => cmd::merge::run(args),
+        Command::View(args) => cmd::view::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -39,6 +39,7 @@ pub mod hand;
 pub mod object;
 pub mod plan;
 pub mod restraint;
+pub mod view;
 
 pub use restraint::{analysis, closure, contact, error, examples, grasp, linalg, quality, screw};
 

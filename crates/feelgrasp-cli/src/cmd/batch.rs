@@ -55,6 +55,9 @@ pub struct BatchArgs {
     /// Threads [default: every core].
     #[arg(long)]
     jobs: Option<usize>,
+    /// Also write the batch's plans as one 3-D HTML page (docs/view.md).
+    #[arg(long)]
+    html: Option<PathBuf>,
 }
 
 /// Runs `feelgrasp batch`.
@@ -63,6 +66,9 @@ pub fn run(args: BatchArgs) -> anyhow::Result<()> {
         .shard
         .parse()
         .map_err(|e| bad_input(format!("--shard {e}")))?;
+    if let Some(page) = &args.html {
+        super::view::check_out_file("--html", page)?;
+    }
     let mut cfg = config(&args.settings)?;
     // Plans are the same byte for byte from run to run.
     cfg.timings = false;
@@ -120,6 +126,9 @@ pub fn run(args: BatchArgs) -> anyhow::Result<()> {
         results.len(),
         args.out.join("objects.jsonl").display()
     );
+    if let Some(page) = &args.html {
+        super::view::html_from_batch(&args.out, page)?;
+    }
     Ok(())
 }
 

@@ -29,6 +29,8 @@ pub struct ExportArgs {
 enum ExportKind {
     /// MuJoCo scenes (MJCF) of a plan's grasps, for `validate/`.
     Mjcf(MjcfArgs),
+    /// The table, the object and the hand at each grasp as glTF (.gltf or .glb).
+    Gltf(super::view::GltfArgs),
 }
 
 /// Arguments of `feelgrasp export mjcf`.
@@ -64,6 +66,7 @@ pub struct MjcfArgs {
 pub fn run(args: ExportArgs) -> anyhow::Result<()> {
     match args.what {
         ExportKind::Mjcf(a) => mjcf(a),
+        ExportKind::Gltf(a) => super::view::gltf(a),
     }
 }
 

@@ -79,6 +79,9 @@ pub fn run(args: FeelArgs) -> anyhow::Result<()> {
             "--felt-radius: must be a positive length in metres",
         ));
     }
+    if let Some(page) = &args.plan.html {
+        super::view::check_out_file("--html", page)?;
+    }
     let mut cfg = config(&args.plan.settings)?;
     cfg.top = 1;
     // The first plan checks the inputs and is what --out writes.
@@ -141,6 +144,16 @@ pub fn run(args: FeelArgs) -> anyhow::Result<()> {
         })?;
         write_out(dir, &mut planned, &analysis.mesh, &loaded.model)?;
         write_feel(dir, &report)?;
+    }
+    if let Some(page) = &args.plan.html {
+        let readings = serde_json::to_string(&report).context("feel readings")?;
+        super::view::html_from_plan(
+            page,
+            &planned,
+            &analysis.mesh,
+            &loaded.model,
+            Some(&readings),
+        )?;
     }
     if planned.grasps.is_empty() {
         let why = planned.report.empty_because.clone().unwrap_or_default();

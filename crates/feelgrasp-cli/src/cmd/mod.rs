@@ -13,3 +13,4 @@ mod plan_print;
 pub mod quality;
 mod quality_table;
 mod summary;
+pub mod view;

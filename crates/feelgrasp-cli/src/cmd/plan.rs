@@ -49,11 +49,17 @@ pub struct PlanArgs {
     /// this folder (created if missing).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also write the plan as a 3-D HTML page (docs/view.md).
+    #[arg(long)]
+    pub html: Option<PathBuf>,
 }
 
 /// Runs `feelgrasp plan`.
 pub fn run(args: PlanArgs) -> anyhow::Result<()> {
     let cfg = config(&args.settings)?;
+    if let Some(page) = &args.html {
+        super::view::check_out_file("--html", page)?;
+    }
     // The output folder is made before the work, so that a path that
     // cannot be written fails at once; a plan that then fails takes the
     // folder away again if it made it and left it empty.
@@ -124,6 +130,9 @@ fn plan_and_print(args: &PlanArgs, cfg: &PlanConfig) -> anyhow::Result<()> {
                 bad_input(format!("--out {}: {e:#}", dir.display()))
             }
         })?;
+    }
+    if let Some(page) = &args.html {
+        super::view::html_from_plan(page, &planned, &analysis.mesh, &hand.model, None)?;
     }
     let text = if args.hand.json {
         let mut s = serde_json::to_string_pretty(&planned).context("JSON output")?;

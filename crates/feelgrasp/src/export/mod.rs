@@ -5,6 +5,7 @@
 
 pub mod decompose;
 pub mod error;
+pub mod gltf;
 pub mod mjcf;
 pub mod mjcf_hand;
 pub mod plan_file;
