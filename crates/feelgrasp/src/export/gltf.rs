@@ -98,9 +98,7 @@ impl Builder {
 
     /// Appends `data` (4-byte aligned) as a buffer view.
     fn view(&mut self, data: &[u8], target: json::buffer::Target) -> Index<json::buffer::View> {
-        while self.bytes.len() % 4 != 0 {
-            self.bytes.push(0);
-        }
+        pad4(&mut self.bytes, 0);
         let offset = self.bytes.len();
         self.bytes.extend_from_slice(data);
         self.root.push(json::buffer::View {
@@ -327,9 +325,7 @@ pub fn gltf(
         b.root.push(s);
     }
     b.root.scene = Some(Index::new(0));
-    while b.bytes.len() % 4 != 0 {
-        b.bytes.push(0);
-    }
+    pad4(&mut b.bytes, 0);
     let uri = match format {
         GltfFormat::Embedded => Some(format!(
             "data:application/octet-stream;base64,{}",
@@ -354,12 +350,15 @@ pub fn gltf(
     })
 }
 
+/// Pads `bytes` with `fill` to a multiple of 4 bytes (glTF's alignment).
+fn pad4(bytes: &mut Vec<u8>, fill: u8) {
+    bytes.resize(bytes.len().div_ceil(4) * 4, fill);
+}
+
 /// The binary container: a 12-byte header, the JSON chunk (padded with
 /// spaces) and the binary chunk (padded with zeros), each 4-byte aligned.
 fn glb(mut json_bytes: Vec<u8>, bin: &[u8]) -> Vec<u8> {
-    while json_bytes.len() % 4 != 0 {
-        json_bytes.push(b' ');
-    }
+    pad4(&mut json_bytes, b' ');
     let total = 12 + 8 + json_bytes.len() + 8 + bin.len();
     let mut out = Vec::with_capacity(total);
     out.extend_from_slice(b"glTF");
