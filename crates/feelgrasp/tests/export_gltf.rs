@@ -135,7 +135,9 @@ fn gltf_structure_one_scene_per_grasp_and_a_valid_glb() {
     let buffer = &doc["buffers"][0];
     let len = buffer["byteLength"].as_u64().unwrap();
     let uri = buffer["uri"].as_str().unwrap();
-    let b64 = uri.strip_prefix("data:application/octet-stream;base64,").unwrap();
+    let b64 = uri
+        .strip_prefix("data:application/octet-stream;base64,")
+        .unwrap();
     let pad = b64.chars().rev().take_while(|&c| c == '=').count() as u64;
     assert_eq!(b64.len() as u64 / 4 * 3 - pad, len);
     for v in doc["bufferViews"].as_array().unwrap() {
