@@ -481,3 +481,71 @@ fn bad_input_exits_2_naming_it_and_writes_nothing() {
     assert!(err.contains("feel.json"), "{err}");
     assert!(!out.exists());
 }
+
+/// The JSON chunk of a GLB file.
+fn glb_json(bytes: &[u8]) -> Value {
+    assert_eq!(&bytes[0..4], b"glTF");
+    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    assert_eq!(&bytes[16..20], b"JSON");
+    serde_json::from_slice(&bytes[20..20 + len]).unwrap()
+}
+
+#[test]
+fn export_gltf_writes_a_scene_per_grasp_of_the_plan_folder() {
+    let dir = vase("gltf");
+    let plan = dir.join("plan");
+    let grasps = read_json(&plan.join("plan.json"))["grasps"]
+        .as_array()
+        .unwrap()
+        .len();
+    let file = dir.join("vase.glb");
+    let (code, out, err) = run(&[
+        "export",
+        "gltf",
+        plan.to_str().unwrap(),
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains(&format!("{grasps} grasp(s)")), "{out}");
+    let doc = glb_json(&std::fs::read(&file).unwrap());
+    let names: Vec<&str> = doc["scenes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    let expected: Vec<String> = (1..=grasps).map(|k| format!("grasp_{k}")).collect();
+    assert_eq!(names, expected);
+    // --grasp 2 as .gltf: that grasp alone, the same nodes as in the page.
+    let file = dir.join("two.gltf");
+    let (code, _, err) = run(&[
+        "export",
+        "gltf",
+        plan.to_str().unwrap(),
+        "--out",
+        file.to_str().unwrap(),
+        "--grasp",
+        "2",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let doc = read_json(&file);
+    assert_eq!(doc["scenes"].as_array().unwrap().len(), 1);
+    assert_eq!(doc["scenes"][0]["name"], "grasp_2");
+    let page = page_file(&dir.join("plan.html"));
+    let shown = &page["scenes"][0]["grasps"][1];
+    let nodes = doc["nodes"].as_array().unwrap();
+    let contacts = nodes
+        .iter()
+        .filter(|n| n["name"].as_str().unwrap().starts_with("grasp_2/contact_"))
+        .count();
+    assert_eq!(contacts, shown["contacts"].as_array().unwrap().len());
+    for (k, l) in page["hand"]["links"].as_array().unwrap().iter().enumerate() {
+        if l["mesh"].is_null() {
+            continue;
+        }
+        let name = format!("grasp_2/{}", l["name"].as_str().unwrap());
+        let node = nodes.iter().find(|n| n["name"] == name.as_str()).unwrap();
+        close(&node["matrix"], &shown["links"][k], 1e-6, &name).unwrap();
+    }
+}

@@ -248,3 +248,44 @@ pub fn palm_from_taxels(taxels: &[TaxelEntry]) -> Option<Isometry3<f64>> {
         .fold(0.0, f64::max);
     (worst <= 1e-6).then_some(pose)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn taxel(p: [f64; 3], n: [f64; 3], pose: &Isometry3<f64>) -> TaxelEntry {
+        let po = pose * Point3::from(p);
+        let no = pose.rotation * Vector3::from(n);
+        TaxelEntry {
+            name: "t".into(),
+            pressure: 1.0,
+            force: 0.0,
+            point: Some(p),
+            point_object: Some([po.x, po.y, po.z]),
+            normal: Some(n),
+            normal_object: Some([no.x, no.y, no.z]),
+        }
+    }
+
+    #[test]
+    fn the_palm_comes_back_from_two_lit_taxels_and_not_from_one() {
+        let pose = Isometry3::new(Vector3::new(0.1, -0.2, 0.05), Vector3::new(0.3, -1.1, 2.0));
+        let a = taxel([0.01, 0.0, 0.08], [0.0, -1.0, 0.0], &pose);
+        let b = taxel([-0.02, 0.01, 0.09], [0.6, 0.8, 0.0], &pose);
+        let back = palm_from_taxels(&[a.clone(), b.clone()]).unwrap();
+        assert!((back.to_homogeneous() - pose.to_homogeneous()).abs().max() < 1e-12);
+        assert!(palm_from_taxels(std::slice::from_ref(&a)).is_none());
+        // Two readings no single motion explains are refused.
+        let mut c = b.clone();
+        c.point_object = Some([1.0, 1.0, 1.0]);
+        assert!(palm_from_taxels(&[a, c]).is_none());
+    }
+
+    #[test]
+    fn a_plan_of_another_schema_is_refused_naming_the_field() {
+        let e = PlanInput::parse(r#"{"schema": "other", "version": 1}"#).unwrap_err();
+        assert!(e.to_string().starts_with("schema:"), "{e}");
+        let e = FeelInput::parse(r#"{"grasps": 3}"#).unwrap_err();
+        assert!(e.to_string().starts_with("feel.json:"), "{e}");
+    }
+}
