@@ -217,6 +217,54 @@ fn the_page_runs_without_errors_and_its_scene_holds_what_the_plan_has() {
 }
 
 #[test]
+fn a_feel_page_shows_the_felt_grasp_with_its_lit_taxels() {
+    let Some(browser) = chromium() else { return };
+    let dir = scratch("chromium-feel");
+    let page = dir.join("feel.html");
+    let (code, _, err) = run(&[
+        "feel",
+        "builtin:sphere",
+        "--grasps",
+        "2",
+        "--no-timings",
+        "--out",
+        dir.join("felt").to_str().unwrap(),
+        "--html",
+        page.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("felt/feel.json")).unwrap())
+            .unwrap();
+    let first = report["grasps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| !s["execution"].is_null())
+        .unwrap();
+    let lit = first["execution"]["taxels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|t| t["pressure"].as_f64().unwrap() > 0.0)
+        .count();
+    assert!(lit > 0);
+    let url = format!("file://{}", page.canonicalize().unwrap().display());
+    let (st, errors) = status(&browser, &url, &dir.join("profile"));
+    assert_eq!(errors, serde_json::json!([]));
+    assert!(
+        st["grasp"]
+            .as_str()
+            .unwrap()
+            .starts_with(&format!("felt {}", first["step"])),
+        "{st}"
+    );
+    assert_eq!(st["layers"]["taxels"]["children"], 63);
+    assert_eq!(st["layers"]["taxels"]["lit"], lit);
+    assert_eq!(st["layers"]["contacts"]["children"], lit);
+}
+
+#[test]
 fn the_screenshot_shows_the_object_and_the_hand() {
     let Some(browser) = chromium() else { return };
     if !pytools::have(&["PIL", "numpy"]) {

@@ -138,6 +138,7 @@ function graspLayers(s, g) {
     const box = new THREE.Mesh(new THREE.BoxGeometry(t.size[0], t.size[1], 0.0006),
       new THREE.MeshStandardMaterial({ color: pressureColour(t.pressure), roughness: 0.8, emissive: pressureColour(t.pressure), emissiveIntensity: 0.35 }));
     box.name = t.name;
+    box.userData.pressure = t.pressure;
     box.matrixAutoUpdate = false;
     const c = v3(t.position).addScaledVector(n, 0.0004);
     box.matrix.makeBasis(a, b, n).setPosition(c);
@@ -240,6 +241,7 @@ function status() {
   scene.traverse((o) => { if (o.name) named.push(o.name); });
   const layers = {};
   for (const [name, l] of Object.entries(current.layers)) layers[name] = { visible: l.visible, children: l.children.length, points: l.isPoints ? l.geometry.attributes.position.count : undefined };
+  if (layers.taxels) layers.taxels.lit = current.layers.taxels.children.filter((t) => t.userData.pressure > 0).length;
   const s = data.scenes[current.scene];
   document.getElementById('feelgrasp-status').textContent = JSON.stringify({
     ready: true, scene: s.name, grasp: s.grasps[current.grasp] ? s.grasps[current.grasp].label : null,
