@@ -62,14 +62,15 @@ function material(colour, extra) { return new THREE.MeshStandardMaterial(Object.
 const linkGeometry = data.hand.links.map((l) => (l.mesh ? meshGeometry(l.mesh) : null));
 const handMaterial = material(COLOURS.hand, { metalness: 0.15, flatShading: true });
 
-// Pressure colours: white at zero to red at the largest reading on the page.
+// Pressure colours: white at zero, then yellow for the least pressure read
+// to red at the largest reading on the page; grey without a reading.
 let maxPressure = 0;
 for (const s of data.scenes) for (const g of s.grasps) for (const t of g.taxels) maxPressure = Math.max(maxPressure, t.pressure || 0);
 function pressureColour(p) {
   if (p === null || p === undefined) return new THREE.Color(0x9a9a9a);
   if (!(p > 0) || !(maxPressure > 0)) return new THREE.Color(0xf2f2f2);
   const t = Math.min(1, p / maxPressure);
-  return new THREE.Color().setHSL(0.16 * (1 - t), 1.0, 0.85 - 0.4 * t);
+  return new THREE.Color().setHSL(0.16 * (1 - t), 1.0, 0.6 - 0.15 * t);
 }
 
 function cloud(name, flat, colour, palm) {
@@ -264,6 +265,7 @@ graspSelect.addEventListener('change', () => showScene(current.scene, +graspSele
 const layers = document.getElementById('layers');
 for (const [name] of LAYERS) {
   if ((name === 'workspace' || name === 'collision space') && !data.clouds) continue;
+  if (name === 'felt contacts' && !data.scenes.some((s) => s.felt.length > 0)) continue;
   const label = document.createElement('label');
   const box = document.createElement('input');
   box.type = 'checkbox';
