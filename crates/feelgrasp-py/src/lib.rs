@@ -12,6 +12,12 @@ mod args;
 mod columns;
 mod convert;
 mod errors;
+mod hand;
+mod hand_ik;
+mod kwargs;
+mod object;
+mod plan;
+mod plan_config;
 mod quality;
 
 use pyo3::prelude::*;
@@ -22,6 +28,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(quality::quality, m)?)?;
     m.add_function(wrap_pyfunction!(quality::quality_many, m)?)?;
+    m.add_function(wrap_pyfunction!(object::analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::feel, m)?)?;
+    m.add_class::<hand::Hand>()?;
     m.add_function(wrap_pyfunction!(quality::_rust_quality_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(quality::_rust_quality_many_seconds, m)?)?;
     Ok(())
