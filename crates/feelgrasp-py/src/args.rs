@@ -16,11 +16,16 @@ pub struct Floats {
     pub shape: Vec<usize>,
 }
 
-/// `"(k, 3)"` from `[None, Some(3)]`.
+/// `"(k, 3)"` from `[None, Some(3)]`, `"(n, k, 3)"` from `[None, None, Some(3)]`.
 fn shape_text(want: &[Option<usize>]) -> String {
+    let names = if want.len() == 3 {
+        ["n", "k", "m"]
+    } else {
+        ["k", "m", "j"]
+    };
     let dims: Vec<String> = want
         .iter()
-        .zip(["n", "k", "m", "j"])
+        .zip(names)
         .map(|(d, name)| d.map_or(name.to_string(), |d| d.to_string()))
         .collect();
     if dims.len() == 1 {
