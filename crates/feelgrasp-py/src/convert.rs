@@ -59,7 +59,7 @@ pub fn value_to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny
 fn list_to_py<'py>(py: Python<'py>, list: &[Value]) -> PyResult<Bound<'py, PyAny>> {
     if !list.is_empty() {
         if let Some(xs) = floats(list) {
-            return Ok(PyArray1::from_vec(py, xs).into_any());
+            return Ok(PyArray1::from_slice(py, &xs).into_any());
         }
         if let Some(rows) = float_rows(list) {
             let rows: Vec<Vec<f64>> = rows;

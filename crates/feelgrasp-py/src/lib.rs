@@ -19,6 +19,7 @@ mod object;
 mod plan;
 mod plan_config;
 mod quality;
+mod report;
 
 use pyo3::prelude::*;
 

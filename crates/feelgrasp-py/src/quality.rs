@@ -7,14 +7,14 @@ use std::time::{Duration, Instant};
 
 use feelgrasp::grasp::ContactSpec;
 use feelgrasp::screw::Screw;
-use feelgrasp::{analyze, AnalysisOptions, Grasp, GraspAnalysis, GraspSpec};
+use feelgrasp::{analyze, AnalysisOptions, Grasp, GraspSpec};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
 use crate::args::{finite, floats};
-use crate::columns::columns;
-use crate::convert::to_py;
+use crate::columns::{columns, Row};
+use crate::report::analysis_to_py;
 use crate::errors::{bad, failed, grasp_fields_as_arguments};
 
 /// The friction argument.
@@ -248,7 +248,7 @@ pub fn quality<'py>(
     let (contacts, settings) = read(points, normals, kw, false)?;
     let grasp = settings.grasp(&contacts, 0)?;
     let report = py.detach(|| analyze(&grasp, &settings.options));
-    to_py(py, &report)
+    analysis_to_py(py, &report)
 }
 
 /// Runs `f` on `threads` threads (`None`: rayon's pool, one per core).
@@ -268,10 +268,10 @@ fn on_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> 
 
 /// Builds and analyses every grasp in parallel: the reports, or the first
 /// bad grasp's error.
-fn analyse_all(c: &Contacts, s: &Settings) -> PyResult<Vec<GraspAnalysis>> {
+fn analyse_all(c: &Contacts, s: &Settings) -> PyResult<Vec<Row>> {
     (0..c.grasps)
         .into_par_iter()
-        .map(|g| Ok(analyze(&s.grasp(c, g)?, &s.options)))
+        .map(|g| Ok(Row::new(analyze(&s.grasp(c, g)?, &s.options))))
         .collect()
 }
 
@@ -313,8 +313,10 @@ pub fn quality_many<'py>(
 }
 
 /// Benchmark aid (bench/python_quality.py): the library's own time for
-/// what `quality` does, in Rust with no Python in the loop — build the
-/// grasp and analyse it, `repeats` times; seconds per call.
+/// what `quality` does, in Rust with no Python in the loop — build each
+/// grasp of `points`, `normals` (`(n, k, 3)`) and analyse it, `repeats`
+/// calls in all, cycling over the grasps as the Python loop does; seconds
+/// per call.
 #[pyfunction]
 #[pyo3(signature = (points, normals, mu=None, *, repeats=1000, metrics=None))]
 pub fn _rust_quality_seconds(
@@ -336,15 +338,17 @@ pub fn _rust_quality_seconds(
         twist: None,
         time_limit: None,
     };
-    let (contacts, settings) = read(points, normals, kw, false)?;
-    let spec = settings.spec(&contacts, 0);
+    let (c, s) = read(points, normals, kw, true)?;
+    let specs: Vec<GraspSpec> = (0..c.grasps).map(|g| s.spec(&c, g)).collect();
+    let repeats = repeats.max(1);
     py.detach(|| {
         let start = Instant::now();
-        for _ in 0..repeats.max(1) {
-            let grasp = std::hint::black_box(&spec).build().map_err(|e| bad(e.to_string()))?;
-            std::hint::black_box(analyze(&grasp, &settings.options));
+        for i in 0..repeats {
+            let spec = std::hint::black_box(&specs[i % specs.len()]);
+            let grasp = spec.build().map_err(|e| bad(e.to_string()))?;
+            std::hint::black_box(analyze(&grasp, &s.options));
         }
-        Ok(start.elapsed().as_secs_f64() / repeats.max(1) as f64)
+        Ok(start.elapsed().as_secs_f64() / repeats as f64)
     })
 }
 

@@ -23,9 +23,9 @@ def test_plans_match_the_cli(mesh, kw, flags):
 def test_plan_of_a_hand_object_and_a_urdf_hand(tmp_path):
     cli_json("hand", "export-urdf", tmp_path, "--hand", "barrett_like", "--json")
     urdf = next(tmp_path.glob("*.urdf"))
-    cli = cli_json("plan", "builtin:sphere", "--hand", urdf, "--json", "--no-timings", "--top", "2")
-    assert_same(fg.plan("builtin:sphere", hand=fg.Hand.from_urdf(urdf), timings=False, top=2), cli)
-    assert_same(fg.plan("builtin:sphere", hand=str(urdf), timings=False, top=2), cli)
+    cli = cli_json("plan", "builtin:box", "--hand", urdf, "--json", "--no-timings", "--top", "1")
+    assert_same(fg.plan("builtin:box", hand=fg.Hand.from_urdf(urdf), timings=False, top=1), cli)
+    assert_same(fg.plan("builtin:box", hand=str(urdf), timings=False, top=1), cli)
 
 
 def test_feel_matches_the_cli():

@@ -1,0 +1,151 @@
+//! The dict of one grasp's analysis, built straight from the library's
+//! `GraspAnalysis` (the hot path of `quality`: no JSON value in between).
+//! Keys, presence and values are those of its serde form, which
+//! `feelgrasp quality --json` prints (tests/test_quality.py compares the
+//! two on every example), with the array rule of [`crate::convert`].
+
+use feelgrasp::closure::{ThreeContact, TwistRelation, Verdict};
+use feelgrasp::GraspAnalysis;
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+/// Floats as a numpy array (an empty list when there are none, as the
+/// JSON rule has it).
+fn floats<'py>(py: Python<'py>, x: &[f64]) -> PyResult<Bound<'py, PyAny>> {
+    if x.is_empty() {
+        return Ok(PyList::empty(py).into_any());
+    }
+    Ok(PyArray1::from_slice(py, x).into_any())
+}
+
+/// Rows of six floats as a `(k, 6)` array (an empty list when none).
+fn rows6<'py>(py: Python<'py>, rows: &[[f64; 6]]) -> PyResult<Bound<'py, PyAny>> {
+    if rows.is_empty() {
+        return Ok(PyList::empty(py).into_any());
+    }
+    let rows: Vec<Vec<f64>> = rows.iter().map(|r| r.to_vec()).collect();
+    Ok(PyArray2::from_vec2(py, &rows)?.into_any())
+}
+
+fn verdict(v: Verdict) -> Option<bool> {
+    v.as_option()
+}
+
+fn plane<'py>(py: Python<'py>, t: ThreeContact) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    match t {
+        ThreeContact::Closed { margin } => {
+            d.set_item("verdict", "closed")?;
+            d.set_item("margin", margin)?;
+        }
+        ThreeContact::PlaneMissesCone { contact } => {
+            d.set_item("verdict", "plane_misses_cone")?;
+            d.set_item("contact", contact)?;
+        }
+        ThreeContact::NoInternalForce => d.set_item("verdict", "no_internal_force")?,
+        ThreeContact::Undecided => d.set_item("verdict", "undecided")?,
+    }
+    Ok(d)
+}
+
+fn relation(r: TwistRelation) -> &'static str {
+    match r {
+        TwistRelation::Repelling => "repelling",
+        TwistRelation::Reciprocal => "reciprocal",
+        TwistRelation::Contrary => "contrary",
+    }
+}
+
+/// The analysis as the dict `quality` returns.
+pub fn analysis_to_py<'py>(py: Python<'py>, a: &GraspAnalysis) -> PyResult<Bound<'py, PyAny>> {
+    let d = PyDict::new(py);
+    let contacts = PyList::empty(py);
+    for c in &a.contacts {
+        let k = PyDict::new(py);
+        k.set_item("point", floats(py, &c.point)?)?;
+        k.set_item("normal", floats(py, &c.normal)?)?;
+        k.set_item("mu", c.mu)?;
+        contacts.append(k)?;
+    }
+    d.set_item("contacts", contacts)?;
+    d.set_item("mu", a.mu)?;
+    d.set_item("edges", a.edges)?;
+    d.set_item("model", a.model)?;
+    d.set_item("torsion", a.torsion)?;
+    d.set_item("center", floats(py, &a.center)?)?;
+    d.set_item("torque_scale", a.torque_scale)?;
+    if let Some(r) = a.rank {
+        d.set_item("rank", r)?;
+    }
+    if let Some(r) = &a.reciprocal {
+        let v = match r {
+            Some(rows) => PyArray2::from_vec2(py, rows)?.into_any(),
+            None => py.None().into_bound(py),
+        };
+        d.set_item("reciprocal", v)?;
+    }
+    if let Some(p) = &a.contrary_pairs {
+        let v = match p {
+            Some(pairs) => PyList::new(py, pairs.iter().map(|p| p.to_vec()))?.into_any(),
+            None => py.None().into_bound(py),
+        };
+        d.set_item("contrary_pairs", v)?;
+    }
+    if let Some(m) = a.mutually_contrary {
+        d.set_item("mutually_contrary", m)?;
+    }
+    if let Some(v) = a.equilibrium {
+        d.set_item("equilibrium", verdict(v))?;
+    }
+    if let Some(b) = &a.reciprocal_twist_basis {
+        d.set_item("reciprocal_twist_basis", rows6(py, b)?)?;
+    }
+    if let Some(r) = &a.repelling_rays {
+        let v = match r {
+            Some(rays) => rows6(py, rays)?,
+            None => py.None().into_bound(py),
+        };
+        d.set_item("repelling_rays", v)?;
+    }
+    let verdicts = [
+        ("form_closure", a.form_closure),
+        ("force_closure", a.force_closure),
+        ("force_closure_exact", a.force_closure_exact),
+    ];
+    for (key, v) in verdicts {
+        if let Some(v) = v {
+            d.set_item(key, verdict(v))?;
+        }
+    }
+    if let Some(t) = a.contact_plane {
+        d.set_item("contact_plane", plane(py, t)?)?;
+    }
+    let hull = [
+        ("epsilon_l1", a.epsilon_l1, a.epsilon_l1_bounds),
+        ("epsilon_linf", a.epsilon_linf, a.epsilon_linf_bounds),
+        ("volume_l1", a.volume_l1, a.volume_l1_bounds),
+    ];
+    for (key, value, bounds) in hull {
+        if let Some(v) = value {
+            d.set_item(key, v)?;
+        }
+        if let Some(b) = bounds {
+            d.set_item(format!("{key}_bounds"), floats(py, &b)?)?;
+        }
+    }
+    if let Some(s) = a.sigma_min {
+        d.set_item("sigma_min", s)?;
+    }
+    if let Some(s) = &a.singular_values {
+        d.set_item("singular_values", floats(py, s)?)?;
+    }
+    if let Some(t) = &a.twist_relations {
+        let names: Vec<&str> = t.iter().map(|r| relation(*r)).collect();
+        d.set_item("twist_relations", names)?;
+    }
+    if !a.errors.is_empty() {
+        d.set_item("errors", a.errors.clone())?;
+    }
+    Ok(d.into_any())
+}
