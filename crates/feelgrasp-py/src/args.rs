@@ -46,13 +46,19 @@ pub fn floats(obj: &Bound<'_, PyAny>, arg: &str, want: &[Option<usize>]) -> PyRe
         Err(_) => {
             owned = as_float_array(obj, arg, want)?;
             owned.cast::<PyArrayDyn<f64>>().map_err(|_| {
-                bad(format!("{arg}: expected an array of numbers of shape {}", shape_text(want)))
+                bad(format!(
+                    "{arg}: expected an array of numbers of shape {}",
+                    shape_text(want)
+                ))
             })?
         }
     };
     let shape = array.shape().to_vec();
     let fits = shape.len() == want.len()
-        && shape.iter().zip(want).all(|(s, w)| w.is_none_or(|w| w == *s));
+        && shape
+            .iter()
+            .zip(want)
+            .all(|(s, w)| w.is_none_or(|w| w == *s));
     if !fits {
         return Err(bad(format!(
             "{arg}: expected shape {}, got {shape:?}",
@@ -77,7 +83,12 @@ fn as_float_array<'py>(
     want: &[Option<usize>],
 ) -> PyResult<Bound<'py, PyAny>> {
     let np = obj.py().import("numpy")?;
-    let expected = || format!("{arg}: expected an array of numbers of shape {}", shape_text(want));
+    let expected = || {
+        format!(
+            "{arg}: expected an array of numbers of shape {}",
+            shape_text(want)
+        )
+    };
     let a = np
         .call_method1("asarray", (obj,))
         .map_err(|e| bad(format!("{}: {e}", expected())))?;
@@ -98,7 +109,10 @@ fn index_text(mut i: usize, shape: &[usize]) -> String {
             i /= d;
         }
     }
-    idx.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ")
+    idx.iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// A 3-vector argument.
@@ -119,9 +133,11 @@ pub fn finite(x: f64, arg: &str) -> PyResult<f64> {
 /// Vertex-index triples `(m, 3)` of an integer array, each below `vertices`.
 pub fn faces(obj: &Bound<'_, PyAny>, arg: &str, vertices: usize) -> PyResult<Vec<[u32; 3]>> {
     let np = obj.py().import("numpy")?;
-    let a = np
-        .call_method1("asarray", (obj,))
-        .map_err(|e| bad(format!("{arg}: expected an integer array of shape (m, 3): {e}")))?;
+    let a = np.call_method1("asarray", (obj,)).map_err(|e| {
+        bad(format!(
+            "{arg}: expected an integer array of shape (m, 3): {e}"
+        ))
+    })?;
     let kind: String = a.getattr("dtype")?.getattr("kind")?.extract()?;
     if !matches!(kind.as_str(), "i" | "u") {
         let dtype = a.getattr("dtype")?.str()?.to_string();
@@ -136,7 +152,10 @@ pub fn faces(obj: &Bound<'_, PyAny>, arg: &str, vertices: usize) -> PyResult<Vec
         return Err(bad(format!("{arg}: expected shape (m, 3), got {shape:?}")));
     }
     let data: Vec<i64> = a.readonly().as_array().iter().copied().collect();
-    if let Some(i) = data.iter().position(|&x| x < 0 || x as u64 >= vertices as u64) {
+    if let Some(i) = data
+        .iter()
+        .position(|&x| x < 0 || x as u64 >= vertices as u64)
+    {
         return Err(bad(format!(
             "{arg}[{}] is {}: not a vertex index (there are {vertices} vertices)",
             index_text(i, &shape),

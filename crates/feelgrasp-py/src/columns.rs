@@ -67,7 +67,11 @@ impl Row {
 }
 
 /// A float column, NaN where there is no value.
-fn float_col<'py>(py: Python<'py>, r: &[Row], f: impl Fn(&Row) -> Option<f64>) -> Bound<'py, PyAny> {
+fn float_col<'py>(
+    py: Python<'py>,
+    r: &[Row],
+    f: impl Fn(&Row) -> Option<f64>,
+) -> Bound<'py, PyAny> {
     PyArray1::from_iter(py, r.iter().map(|a| f(a).unwrap_or(f64::NAN))).into_any()
 }
 
@@ -99,7 +103,11 @@ fn plane_verdict(t: Option<ThreeContact>) -> &'static str {
 }
 
 /// The columns of the figures `o` asked for.
-pub fn columns<'py>(py: Python<'py>, r: &[Row], o: &AnalysisOptions) -> PyResult<Bound<'py, PyAny>> {
+pub fn columns<'py>(
+    py: Python<'py>,
+    r: &[Row],
+    o: &AnalysisOptions,
+) -> PyResult<Bound<'py, PyAny>> {
     let d = PyDict::new(py);
     d.set_item("mu", float_col(py, r, |a| Some(a.mu)))?;
     d.set_item("torque_scale", float_col(py, r, |a| Some(a.torque_scale)))?;
@@ -154,7 +162,10 @@ pub fn columns<'py>(py: Python<'py>, r: &[Row], o: &AnalysisOptions) -> PyResult
             .collect();
         d.set_item("singular_values", rows_col(py, flat, 6)?)?;
     }
-    d.set_item("decided", PyArray1::from_iter(py, r.iter().map(Row::decided)))?;
+    d.set_item(
+        "decided",
+        PyArray1::from_iter(py, r.iter().map(Row::decided)),
+    )?;
     let errors = PyDict::new(py);
     for (g, a) in r.iter().enumerate().filter(|(_, a)| !a.errors.is_empty()) {
         errors.set_item(g, a.errors.clone())?;

@@ -60,7 +60,9 @@ impl Hand {
     fn urdf(path: &str, side: Option<&str>) -> PyResult<Hand> {
         let p = Path::new(path);
         if p.is_dir() {
-            return Err(bad(format!("path: {path} is a directory; expected a URDF file")));
+            return Err(bad(format!(
+                "path: {path} is a directory; expected a URDF file"
+            )));
         }
         if !p.is_file() {
             return Err(missing("path", path));
@@ -213,7 +215,9 @@ impl Hand {
     #[pyo3(signature = (resolution=0.004))]
     fn info<'py>(&self, py: Python<'py>, resolution: f64) -> PyResult<Bound<'py, PyAny>> {
         if !(resolution.is_finite() && resolution > 0.0) {
-            return Err(bad(format!("resolution is {resolution}: must be a positive length (m)")));
+            return Err(bad(format!(
+                "resolution is {resolution}: must be a positive length (m)"
+            )));
         }
         let m = &self.model;
         let ws = py
@@ -249,11 +253,17 @@ impl Hand {
     /// vector `q` (rad, model order; default all zero): the dict
     /// `feelgrasp hand fk --json` prints (quaternions `[x, y, z, w]`).
     #[pyo3(signature = (q=None))]
-    fn fk<'py>(&self, py: Python<'py>, q: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let m = &self.model;
         let q = self.joint_vector(q)?;
         let poses = m.link_poses(&q).map_err(|e| hand_error("q", e))?;
-        let taxels = m.taxels_from_links(&poses).map_err(|e| hand_error("q", e))?;
+        let taxels = m
+            .taxels_from_links(&poses)
+            .map_err(|e| hand_error("q", e))?;
         let links: Vec<Value> = m
             .links
             .iter()
@@ -264,7 +274,10 @@ impl Hand {
                        "quaternion": [r.x, r.y, r.z, r.w]})
             })
             .collect();
-        value_to_py(py, &json!({"links": links, "taxels": taxels_json(m, Some(&taxels))}))
+        value_to_py(
+            py,
+            &json!({"links": links, "taxels": taxels_json(m, Some(&taxels))}),
+        )
     }
 
     /// Joint angles that put a fingertip (or a taxel) at `target`, or with

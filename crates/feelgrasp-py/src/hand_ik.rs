@@ -87,7 +87,9 @@ impl Request {
             return Err(bad("pad_name: applies with pad only"));
         }
         if !(tolerance.is_finite() && tolerance > 0.0) {
-            return Err(bad(format!("tolerance is {tolerance}: must be a positive length (m)")));
+            return Err(bad(format!(
+                "tolerance is {tolerance}: must be a positive length (m)"
+            )));
         }
         if !(normal_tolerance.is_finite() && normal_tolerance >= 0.0) {
             return Err(bad(format!(
@@ -291,7 +293,9 @@ fn surface_ik(h: &Hand, a: &Request, contact: Vector3<f64>) -> PyResult<Value> {
             ("analytic", p.ik_pad_face(&req, pad, &rest).map_err(lib)?)
         }
         (None, _) if anywhere => {
-            return Err(bad("pad: \"any\" needs the PAMH's closed form; give a pad point (u, v)"))
+            return Err(bad(
+                "pad: \"any\" needs the PAMH's closed form; give a pad point (u, v)",
+            ))
         }
         (Some(p), _) => ("analytic", p.ik_surface(&req, &rest).map_err(lib)?),
         (None, _) => (

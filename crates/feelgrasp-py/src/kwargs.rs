@@ -55,11 +55,19 @@ impl<'py> Kwargs<'py> {
 
     /// Takes keyword `name` as a `T`; a value of another type is a
     /// `ValueError` naming it.
-    pub fn take<T: for<'a> FromPyObject<'a, 'py>>(&mut self, name: &str, what: &str) -> PyResult<Option<T>> {
+    pub fn take<T: for<'a> FromPyObject<'a, 'py>>(
+        &mut self,
+        name: &str,
+        what: &str,
+    ) -> PyResult<Option<T>> {
         match self.take_any(name)? {
             None => Ok(None),
             Some(v) => v.extract::<T>().map(Some).map_err(|_| {
-                let got = v.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+                let got = v
+                    .get_type()
+                    .name()
+                    .map(|n| n.to_string())
+                    .unwrap_or_default();
                 bad(format!("{name}: expected {what}, got {got} {}", short(&v)))
             }),
         }

@@ -52,7 +52,9 @@ pub fn mesh_arg(
     };
     if let Some(spec) = text {
         if faces.is_some() {
-            return Err(bad("faces: only with a vertex array, not with a file or builtin"));
+            return Err(bad(
+                "faces: only with a vertex array, not with a file or builtin",
+            ));
         }
         if !spec.starts_with("builtin:") && !Path::new(&spec).exists() {
             return Err(missing("mesh", &spec));

@@ -79,7 +79,9 @@ fn analyse(
     kw: &mut Kwargs<'_>,
     seed: u64,
 ) -> PyResult<Analysis> {
-    let units: String = kw.take("units", "\"m\", \"cm\" or \"mm\"")?.unwrap_or_else(|| "m".into());
+    let units: String = kw
+        .take("units", "\"m\", \"cm\" or \"mm\"")?
+        .unwrap_or_else(|| "m".into());
     let scale: f64 = kw.take("scale", "a number")?.unwrap_or(1.0);
     let density: Option<f64> = kw.take("density", "a number (kg/m^3)")?;
     let mass: Option<f64> = kw.take("mass", "a number (kg)")?;
@@ -90,13 +92,17 @@ fn analyse(
     check_size(&m.mesh, &units)?;
     let density = match (density, mass) {
         (Some(d), _) if !(d.is_finite() && d > 0.0) => {
-            return Err(bad(format!("density is {d}: must be a positive number of kg/m^3")))
+            return Err(bad(format!(
+                "density is {d}: must be a positive number of kg/m^3"
+            )))
         }
         (_, Some(x)) if !(x.is_finite() && x > 0.0) => {
             return Err(bad(format!("mass is {x}: must be a positive number of kg")))
         }
         (Some(d), _) => d,
-        (None, _) => object::builtins::default_density(&m.spec).map_err(|e| object_error("mesh", e))?,
+        (None, _) => {
+            object::builtins::default_density(&m.spec).map_err(|e| object_error("mesh", e))?
+        }
     };
     let mut opts = AnalyzeOptions {
         density,
@@ -145,7 +151,9 @@ fn hand_arg(kw: &mut Kwargs<'_>) -> PyResult<Py<Hand>> {
             Ok(h) => Ok(h.clone().unbind()),
             Err(_) => match h.extract::<String>() {
                 Ok(name) => Py::new(py, Hand::by_name(&name)?),
-                Err(_) => Err(bad("hand: expected a Hand or a name (pamh, barrett_like, a URDF file)")),
+                Err(_) => Err(bad(
+                    "hand: expected a Hand or a name (pamh, barrett_like, a URDF file)",
+                )),
             },
         },
     }

@@ -28,8 +28,11 @@ pub fn keyword_of(field: &str) -> &str {
 
 /// The goal named by `goal`.
 pub fn goal(s: &str) -> PyResult<Goal> {
-    s.parse()
-        .map_err(|_| bad(format!("goal: unknown goal {s:?}; expected feel, hold or manipulate")))
+    s.parse().map_err(|_| {
+        bad(format!(
+            "goal: unknown goal {s:?}; expected feel, hold or manipulate"
+        ))
+    })
 }
 
 /// Takes the planner's keywords from `kw` into a `PlanConfig`.
@@ -72,7 +75,11 @@ pub fn config(kw: &mut Kwargs<'_>) -> PyResult<PlanConfig> {
         if w.shape[0] == 0 {
             return Err(bad("task: the list of wrenches is empty"));
         }
-        c.task_wrenches = w.data.chunks_exact(6).map(Vector6::from_row_slice).collect();
+        c.task_wrenches = w
+            .data
+            .chunks_exact(6)
+            .map(Vector6::from_row_slice)
+            .collect();
     }
     if let Some(v) = kw.take("disturbance", "a number")? {
         if goal != Goal::Manipulate || task.is_some() {
@@ -128,7 +135,9 @@ fn free_region(s: &str) -> PyResult<FreeRegion> {
     }
     if let Some(k) = s.strip_prefix("patch:") {
         let index = k.trim().parse().map_err(|_| {
-            bad(format!("keep_free: {s:?}: patch:K needs a patch index K (see analyze)"))
+            bad(format!(
+                "keep_free: {s:?}: patch:K needs a patch index K (see analyze)"
+            ))
         })?;
         return Ok(FreeRegion::Patch { index });
     }
@@ -158,7 +167,9 @@ fn felt(f: &Bound<'_, PyAny>) -> PyResult<Vec<FeltRegion>> {
             .map(|(i, d)| {
                 let arg = format!("felt[{i}]");
                 if d.len() != 2 {
-                    return Err(bad(format!("{arg}: expected {{\"centre\": [x, y, z], \"radius\": r}}")));
+                    return Err(bad(format!(
+                        "{arg}: expected {{\"centre\": [x, y, z], \"radius\": r}}"
+                    )));
                 }
                 let centre = d
                     .get_item("centre")?
@@ -174,7 +185,10 @@ fn felt(f: &Bound<'_, PyAny>) -> PyResult<Vec<FeltRegion>> {
             .collect::<PyResult<_>>()?
     } else {
         let a = floats(f, "felt", &[None, Some(4)])?;
-        a.data.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect()
+        a.data
+            .chunks_exact(4)
+            .map(|c| [c[0], c[1], c[2], c[3]])
+            .collect()
     };
     Ok(rows
         .iter()
@@ -189,7 +203,9 @@ fn felt(f: &Bound<'_, PyAny>) -> PyResult<Vec<FeltRegion>> {
 fn weights(d: &Bound<'_, PyDict>, mut w: Weights) -> PyResult<Weights> {
     const KEYS: &str = "epsilon, force_margin, centre, surface, joints, novelty";
     for (k, v) in d.iter() {
-        let key: String = k.extract().map_err(|_| bad(format!("weights: keys are names ({KEYS})")))?;
+        let key: String = k
+            .extract()
+            .map_err(|_| bad(format!("weights: keys are names ({KEYS})")))?;
         let value: f64 = v
             .extract()
             .map_err(|_| bad(format!("weights[{key:?}]: expected a number")))?;

@@ -14,8 +14,8 @@ use rayon::prelude::*;
 
 use crate::args::{finite, floats};
 use crate::columns::{columns, Row};
-use crate::report::analysis_to_py;
 use crate::errors::{bad, failed, grasp_fields_as_arguments};
+use crate::report::analysis_to_py;
 
 /// The friction argument.
 enum Mu {
