@@ -6,7 +6,8 @@
 
 use feelgrasp::closure::{ThreeContact, TwistRelation, Verdict};
 use feelgrasp::GraspAnalysis;
-use numpy::{PyArray1, PyArray2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -19,13 +20,27 @@ fn floats<'py>(py: Python<'py>, x: &[f64]) -> PyResult<Bound<'py, PyAny>> {
     Ok(PyArray1::from_slice(py, x).into_any())
 }
 
+/// A `(rows, width)` array of `flat` (row-major), made in one allocation.
+fn matrix<'py>(py: Python<'py>, flat: &[f64], width: usize) -> PyResult<Bound<'py, PyAny>> {
+    let rows = flat.len() / width;
+    // SAFETY: the new array is filled at once, before Python can see it.
+    let a = unsafe { PyArray2::<f64>::new(py, [rows, width], false) };
+    unsafe { a.as_slice_mut()? }.copy_from_slice(flat);
+    Ok(a.into_any())
+}
+
 /// Rows of six floats as a `(k, 6)` array (an empty list when none).
 fn rows6<'py>(py: Python<'py>, rows: &[[f64; 6]]) -> PyResult<Bound<'py, PyAny>> {
     if rows.is_empty() {
         return Ok(PyList::empty(py).into_any());
     }
-    let rows: Vec<Vec<f64>> = rows.iter().map(|r| r.to_vec()).collect();
-    Ok(PyArray2::from_vec2(py, &rows)?.into_any())
+    matrix(py, rows.as_flattened(), 6)
+}
+
+/// A square matrix given as rows (`k >= 1` of them, `k` long each).
+fn square<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyAny>> {
+    let flat: Vec<f64> = rows.iter().flatten().copied().collect();
+    matrix(py, &flat, rows.len().max(1))
 }
 
 fn verdict(v: Verdict) -> Option<bool> {
@@ -36,15 +51,15 @@ fn plane<'py>(py: Python<'py>, t: ThreeContact) -> PyResult<Bound<'py, PyDict>> 
     let d = PyDict::new(py);
     match t {
         ThreeContact::Closed { margin } => {
-            d.set_item("verdict", "closed")?;
-            d.set_item("margin", margin)?;
+            d.set_item(intern!(py, "verdict"), "closed")?;
+            d.set_item(intern!(py, "margin"), margin)?;
         }
         ThreeContact::PlaneMissesCone { contact } => {
-            d.set_item("verdict", "plane_misses_cone")?;
-            d.set_item("contact", contact)?;
+            d.set_item(intern!(py, "verdict"), "plane_misses_cone")?;
+            d.set_item(intern!(py, "contact"), contact)?;
         }
-        ThreeContact::NoInternalForce => d.set_item("verdict", "no_internal_force")?,
-        ThreeContact::Undecided => d.set_item("verdict", "undecided")?,
+        ThreeContact::NoInternalForce => d.set_item(intern!(py, "verdict"), "no_internal_force")?,
+        ThreeContact::Undecided => d.set_item(intern!(py, "verdict"), "undecided")?,
     }
     Ok(d)
 }
@@ -63,50 +78,53 @@ pub fn analysis_to_py<'py>(py: Python<'py>, a: &GraspAnalysis) -> PyResult<Bound
     let contacts = PyList::empty(py);
     for c in &a.contacts {
         let k = PyDict::new(py);
-        k.set_item("point", floats(py, &c.point)?)?;
-        k.set_item("normal", floats(py, &c.normal)?)?;
-        k.set_item("mu", c.mu)?;
+        k.set_item(intern!(py, "point"), floats(py, &c.point)?)?;
+        k.set_item(intern!(py, "normal"), floats(py, &c.normal)?)?;
+        k.set_item(intern!(py, "mu"), c.mu)?;
         contacts.append(k)?;
     }
-    d.set_item("contacts", contacts)?;
-    d.set_item("mu", a.mu)?;
-    d.set_item("edges", a.edges)?;
-    d.set_item("model", a.model)?;
-    d.set_item("torsion", a.torsion)?;
-    d.set_item("center", floats(py, &a.center)?)?;
-    d.set_item("torque_scale", a.torque_scale)?;
+    d.set_item(intern!(py, "contacts"), contacts)?;
+    d.set_item(intern!(py, "mu"), a.mu)?;
+    d.set_item(intern!(py, "edges"), a.edges)?;
+    d.set_item(intern!(py, "model"), a.model)?;
+    d.set_item(intern!(py, "torsion"), a.torsion)?;
+    d.set_item(intern!(py, "center"), floats(py, &a.center)?)?;
+    d.set_item(intern!(py, "torque_scale"), a.torque_scale)?;
     if let Some(r) = a.rank {
-        d.set_item("rank", r)?;
+        d.set_item(intern!(py, "rank"), r)?;
     }
     if let Some(r) = &a.reciprocal {
         let v = match r {
-            Some(rows) => PyArray2::from_vec2(py, rows)?.into_any(),
+            Some(rows) if !rows.is_empty() && rows.iter().all(|r| r.len() == rows.len()) => {
+                square(py, rows)?
+            }
+            Some(rows) => crate::convert::to_py(py, rows)?,
             None => py.None().into_bound(py),
         };
-        d.set_item("reciprocal", v)?;
+        d.set_item(intern!(py, "reciprocal"), v)?;
     }
     if let Some(p) = &a.contrary_pairs {
         let v = match p {
             Some(pairs) => PyList::new(py, pairs.iter().map(|p| p.to_vec()))?.into_any(),
             None => py.None().into_bound(py),
         };
-        d.set_item("contrary_pairs", v)?;
+        d.set_item(intern!(py, "contrary_pairs"), v)?;
     }
     if let Some(m) = a.mutually_contrary {
-        d.set_item("mutually_contrary", m)?;
+        d.set_item(intern!(py, "mutually_contrary"), m)?;
     }
     if let Some(v) = a.equilibrium {
-        d.set_item("equilibrium", verdict(v))?;
+        d.set_item(intern!(py, "equilibrium"), verdict(v))?;
     }
     if let Some(b) = &a.reciprocal_twist_basis {
-        d.set_item("reciprocal_twist_basis", rows6(py, b)?)?;
+        d.set_item(intern!(py, "reciprocal_twist_basis"), rows6(py, b)?)?;
     }
     if let Some(r) = &a.repelling_rays {
         let v = match r {
             Some(rays) => rows6(py, rays)?,
             None => py.None().into_bound(py),
         };
-        d.set_item("repelling_rays", v)?;
+        d.set_item(intern!(py, "repelling_rays"), v)?;
     }
     let verdicts = [
         ("form_closure", a.form_closure),
@@ -115,11 +133,11 @@ pub fn analysis_to_py<'py>(py: Python<'py>, a: &GraspAnalysis) -> PyResult<Bound
     ];
     for (key, v) in verdicts {
         if let Some(v) = v {
-            d.set_item(key, verdict(v))?;
+            d.set_item(pyo3::types::PyString::intern(py, key), verdict(v))?;
         }
     }
     if let Some(t) = a.contact_plane {
-        d.set_item("contact_plane", plane(py, t)?)?;
+        d.set_item(intern!(py, "contact_plane"), plane(py, t)?)?;
     }
     let hull = [
         ("epsilon_l1", a.epsilon_l1, a.epsilon_l1_bounds),
@@ -128,24 +146,24 @@ pub fn analysis_to_py<'py>(py: Python<'py>, a: &GraspAnalysis) -> PyResult<Bound
     ];
     for (key, value, bounds) in hull {
         if let Some(v) = value {
-            d.set_item(key, v)?;
+            d.set_item(pyo3::types::PyString::intern(py, key), v)?;
         }
         if let Some(b) = bounds {
             d.set_item(format!("{key}_bounds"), floats(py, &b)?)?;
         }
     }
     if let Some(s) = a.sigma_min {
-        d.set_item("sigma_min", s)?;
+        d.set_item(intern!(py, "sigma_min"), s)?;
     }
     if let Some(s) = &a.singular_values {
-        d.set_item("singular_values", floats(py, s)?)?;
+        d.set_item(intern!(py, "singular_values"), floats(py, s)?)?;
     }
     if let Some(t) = &a.twist_relations {
         let names: Vec<&str> = t.iter().map(|r| relation(*r)).collect();
-        d.set_item("twist_relations", names)?;
+        d.set_item(intern!(py, "twist_relations"), names)?;
     }
     if !a.errors.is_empty() {
-        d.set_item("errors", a.errors.clone())?;
+        d.set_item(intern!(py, "errors"), a.errors.clone())?;
     }
     Ok(d.into_any())
 }

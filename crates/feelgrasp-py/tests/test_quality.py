@@ -128,11 +128,13 @@ def test_many_grasps_run_on_every_core_with_the_gil_released():
         spins += 1
     worker.join()
     after = thread_cpu_seconds()
-    busy = [t for t in after if after[t] - before.get(t, 0.0) > 0.05]
+    python_threads = {str(threading.get_native_id()), str(worker.native_id)}
+    busy = [t for t in after
+            if t not in python_threads and after[t] - before.get(t, 0.0) > 0.05]
     assert spins > 1000, "the main thread did not run during quality_many"
-    # The worker thread only waits: the grasps were analysed on more than
-    # one other thread (rayon's, one per core).
-    assert len(busy) >= 3, f"threads that worked: {busy}"
+    # The grasps were analysed on more than one thread besides the two of
+    # Python (rayon's, one per core).
+    assert len(busy) >= 2, f"threads that worked besides Python's: {busy}"
     assert result["r"]["force_closure"].shape == (100_000,)
 
 
