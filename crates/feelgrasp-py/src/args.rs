@@ -65,7 +65,17 @@ pub fn floats(obj: &Bound<'_, PyAny>, arg: &str, want: &[Option<usize>]) -> PyRe
             shape_text(want)
         )));
     }
-    let data: Vec<f64> = array.readonly().as_array().iter().copied().collect();
+    let data: Vec<f64> = if array.is_c_contiguous() {
+        // SAFETY: the numbers are copied at once, holding the GIL; this
+        // crate never borrows an argument mutably, so nothing writes them
+        // meanwhile (the borrow tracking of `readonly` costs a few
+        // microseconds a call, a good part of `quality`'s overhead).
+        unsafe { array.as_slice() }
+            .map_err(|e| bad(format!("{arg}: {e}")))?
+            .to_vec()
+    } else {
+        array.readonly().as_array().iter().copied().collect()
+    };
     if let Some(i) = data.iter().position(|x| !x.is_finite()) {
         return Err(bad(format!(
             "{arg}[{}] is {}: every number must be finite",

@@ -126,31 +126,37 @@ pub fn analysis_to_py<'py>(py: Python<'py>, a: &GraspAnalysis) -> PyResult<Bound
         };
         d.set_item(intern!(py, "repelling_rays"), v)?;
     }
-    let verdicts = [
-        ("form_closure", a.form_closure),
-        ("force_closure", a.force_closure),
-        ("force_closure_exact", a.force_closure_exact),
-    ];
-    for (key, v) in verdicts {
-        if let Some(v) = v {
-            d.set_item(pyo3::types::PyString::intern(py, key), verdict(v))?;
-        }
+    if let Some(v) = a.form_closure {
+        d.set_item(intern!(py, "form_closure"), verdict(v))?;
+    }
+    if let Some(v) = a.force_closure {
+        d.set_item(intern!(py, "force_closure"), verdict(v))?;
+    }
+    if let Some(v) = a.force_closure_exact {
+        d.set_item(intern!(py, "force_closure_exact"), verdict(v))?;
     }
     if let Some(t) = a.contact_plane {
         d.set_item(intern!(py, "contact_plane"), plane(py, t)?)?;
     }
-    let hull = [
-        ("epsilon_l1", a.epsilon_l1, a.epsilon_l1_bounds),
-        ("epsilon_linf", a.epsilon_linf, a.epsilon_linf_bounds),
-        ("volume_l1", a.volume_l1, a.volume_l1_bounds),
-    ];
-    for (key, value, bounds) in hull {
-        if let Some(v) = value {
-            d.set_item(pyo3::types::PyString::intern(py, key), v)?;
-        }
-        if let Some(b) = bounds {
-            d.set_item(format!("{key}_bounds"), floats(py, &b)?)?;
-        }
+    // The hull figures, each with its bounds when a limit stopped it.
+    let bounds = |b: Option<[f64; 2]>| b.map(|b| floats(py, &b)).transpose();
+    if let Some(v) = a.epsilon_l1 {
+        d.set_item(intern!(py, "epsilon_l1"), v)?;
+    }
+    if let Some(b) = bounds(a.epsilon_l1_bounds)? {
+        d.set_item(intern!(py, "epsilon_l1_bounds"), b)?;
+    }
+    if let Some(v) = a.epsilon_linf {
+        d.set_item(intern!(py, "epsilon_linf"), v)?;
+    }
+    if let Some(b) = bounds(a.epsilon_linf_bounds)? {
+        d.set_item(intern!(py, "epsilon_linf_bounds"), b)?;
+    }
+    if let Some(v) = a.volume_l1 {
+        d.set_item(intern!(py, "volume_l1"), v)?;
+    }
+    if let Some(b) = bounds(a.volume_l1_bounds)? {
+        d.set_item(intern!(py, "volume_l1_bounds"), b)?;
     }
     if let Some(s) = a.sigma_min {
         d.set_item(intern!(py, "sigma_min"), s)?;
