@@ -207,7 +207,16 @@ fn plan_object(
 }
 
 /// Plans grasps of `mesh`: the dict `feelgrasp plan --json` prints for
-/// the same object, hand and settings (see docs/python.md for the keywords).
+/// the same object, hand and settings: "grasps" (best first, numpy arrays
+/// for points, poses and joints) and "report" (what each stage eliminated).
+///
+/// mesh: a path, "builtin:NAME", a vertex array (with faces), or a
+/// trimesh mesh. The keywords are the CLI's flags with `_` for `-`: hand
+/// (a Hand or a name; default the PAMH), goal ("feel", "hold",
+/// "manipulate"), mu, model, torsion, rest, top, seed, payload,
+/// max_width, min_force, max_force, keep_free ("handle", "box:...",
+/// "patch:K"), task ((m, 6) wrenches), disturbance, felt, weights (dict),
+/// oversample, exhaustive, timings, units, scale, density, mass.
 #[pyfunction]
 #[pyo3(signature = (mesh, faces=None, **kwargs))]
 pub fn plan<'py>(

@@ -216,6 +216,20 @@ fn options(metrics: Option<&[String]>) -> PyResult<AnalysisOptions> {
 
 /// The restraint analysis of one grasp: the dict `feelgrasp quality --json`
 /// prints for the same contacts, lists of floats as numpy arrays.
+///
+/// points: (k, 3) contact points on the object (m).
+/// normals: (k, 3) inward normals, the direction each finger pushes.
+/// mu: friction, one coefficient or one per contact (k,); default 0.5.
+/// edges, model, torsion, center, torque_scale: the grasp file's fields
+/// (8 edges, "hard"; "soft" needs torsion; centre and torque scale from
+/// the contacts by default).
+/// metrics: the figures to compute (screw, rank, form_closure,
+/// force_closure, force_closure_exact, contact_plane, epsilon_l1,
+/// epsilon_linf, volume_l1, sigma); default all.
+/// twist: (6,) a twist (w; v) to classify against every contact.
+/// time_limit: seconds for the hull figures.
+///
+/// Raises ValueError naming the argument for bad input.
 #[pyfunction]
 #[pyo3(signature = (points, normals, mu=None, *, edges=None, model=None, torsion=None,
                     center=None, torque_scale=None, metrics=None, twist=None, time_limit=None))]
@@ -278,6 +292,15 @@ fn analyse_all(c: &Contacts, s: &Settings) -> PyResult<Vec<Row>> {
 /// The analysis of many grasps of `k` contacts each (`points`, `normals`
 /// of shape `(n, k, 3)`), in parallel with the GIL released: a dict of
 /// columns, one entry per grasp in each.
+///
+/// mu: one coefficient or (n, k). The other keywords are quality's (no
+/// twist); threads: how many threads (default one per core).
+/// Columns: mu, torque_scale, center (n, 3), rank, mutually_contrary,
+/// equilibrium, form_closure, force_closure, force_closure_exact (bool,
+/// an unknown verdict False), contact_plane (str), contact_plane_margin,
+/// epsilon_l1, epsilon_linf, volume_l1, sigma_min (NaN where missing),
+/// singular_values (n, 6), decided (bool), errors ({grasp: [reasons]}),
+/// each only when its figure was asked for (see docs/python.md).
 #[pyfunction]
 #[pyo3(signature = (points, normals, mu=None, *, edges=None, model=None, torsion=None,
                     center=None, torque_scale=None, metrics=None, time_limit=None, threads=None))]
