@@ -294,6 +294,7 @@ pub fn feel<'py>(
             seed: cfg.seed,
             ..ExecuteOptions::default()
         },
+        ..ExploreOptions::default()
     };
     let report = py.detach(|| -> PyResult<FeelReport> {
         let steps = explore(analysis, gripper, cfg, &opts)

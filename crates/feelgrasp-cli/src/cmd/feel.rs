@@ -16,9 +16,12 @@ use std::path::Path;
 use anyhow::Context;
 use clap::Args;
 use feelgrasp::feel::learn::{
-    compare, learn, CompareOptions, Comparison, LearnOptions, ShapeEstimate, SupportPlane,
+    compare, learn, CompareOptions, Comparison, ImplicitOptions, LearnOptions, ShapeEstimate,
+    SupportPlane,
 };
-use feelgrasp::feel::{explore, ExecuteOptions, ExploreOptions, ExploreStep, FingerOutcome};
+use feelgrasp::feel::{
+    explore, ExecuteOptions, ExploreOptions, ExploreStep, FingerOutcome, Strategy,
+};
 use feelgrasp::object::Mesh;
 use feelgrasp::plan::Gripper;
 use serde::Serialize;
@@ -39,6 +42,14 @@ pub struct FeelArgs {
     /// Radius of the region each felt contact marks as felt (m).
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     felt_radius: f64,
+    /// How the next grasp is chosen: `area` (the planner's best, away from
+    /// the felt regions) or `variance` (of the best `--candidates`, where
+    /// the implicit surface felt so far is least certain).
+    #[arg(long, default_value = "area")]
+    strategy: String,
+    /// Planned grasps the variance strategy chooses from.
+    #[arg(long, default_value_t = 8)]
+    candidates: usize,
 }
 
 /// What `feel --json` prints and `feel.json` holds.
@@ -90,9 +101,23 @@ pub fn run(args: FeelArgs) -> anyhow::Result<()> {
         Some(p) => Gripper::Pamh(p),
         None => Gripper::Model(&loaded.model),
     };
+    let strategy = match args.strategy.as_str() {
+        "area" => Strategy::UnexploredArea,
+        "variance" if args.candidates >= 1 => Strategy::Variance {
+            candidates: args.candidates,
+        },
+        "variance" => return Err(bad_input("--candidates: must be at least 1")),
+        other => {
+            return Err(bad_input(format!(
+                "--strategy: expected area or variance, got {other:?}"
+            )))
+        }
+    };
     let opts = ExploreOptions {
         grasps: args.grasps,
         felt_radius: args.felt_radius,
+        strategy,
+        implicit: ImplicitOptions::default(),
         execute: ExecuteOptions {
             target_force: cfg.min_normal_force,
             seed: cfg.seed,

@@ -23,7 +23,7 @@ pub mod taxels;
 
 pub use equilibrium::{equilibrium, Equilibrium};
 pub use execute::{execute, ExecuteOptions, Execution, FingerOutcome, FingerRun};
-pub use explore::{explore, ExploreOptions, ExploreStep};
+pub use explore::{explore, ExploreOptions, ExploreStep, Strategy};
 pub use taxels::{
     finger_force_and_clearance, read_finger_taxels, read_taxels, SkinModel, TaxelReading,
 };

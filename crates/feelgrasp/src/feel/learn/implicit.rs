@@ -133,15 +133,88 @@ impl Gpis {
 
     /// The posterior standard deviation at `x` (m).
     pub fn sd(&self, x: &Vector3<f64>) -> f64 {
-        let k = DVector::from_iterator(
-            self.inputs.len(),
-            self.inputs.iter().map(|p| self.kernel(x, p)),
-        );
-        let v = self.chol.l().solve_lower_triangular(&k).unwrap_or(k);
-        (self.opts.amplitude.powi(2) - v.norm_squared())
-            .max(0.0)
-            .sqrt()
+        posterior_sd(&self.inputs, &self.chol, &self.opts, x)
     }
+}
+
+/// The posterior standard deviation alone: it depends on where the
+/// process was observed, not on what it saw (nor on the prior's mean), so
+/// it needs only the contacts' places (Rasmussen and Williams, Gaussian
+/// Processes for Machine Learning, 2006, eq. 2.26). What the variance
+/// strategy of [`crate::feel::explore`] asks of the felt contacts.
+pub struct Uncertainty {
+    inputs: Vec<Vector3<f64>>,
+    chol: Cholesky<f64, Dyn>,
+    opts: ImplicitOptions,
+}
+
+impl Uncertainty {
+    /// The posterior standard deviation at `x` (m), [`Gpis::sd`].
+    pub fn sd(&self, x: &Vector3<f64>) -> f64 {
+        posterior_sd(&self.inputs, &self.chol, &self.opts, x)
+    }
+}
+
+fn posterior_sd(
+    inputs: &[Vector3<f64>],
+    chol: &Cholesky<f64, Dyn>,
+    opts: &ImplicitOptions,
+    x: &Vector3<f64>,
+) -> f64 {
+    let k = DVector::from_iterator(inputs.len(), inputs.iter().map(|p| se(x, p, opts)));
+    let v = chol.l().solve_lower_triangular(&k).unwrap_or(k);
+    (opts.amplitude.powi(2) - v.norm_squared()).max(0.0).sqrt()
+}
+
+/// The observation places of the contacts (each contact and a point
+/// `offset` out and in along its normal) and their targets (0, -offset,
+/// +offset), at most `max_contacts` contacts evenly taken.
+fn observations(
+    points: &[Vector3<f64>],
+    normals: &[Vector3<f64>],
+    opts: &ImplicitOptions,
+) -> (Vec<Vector3<f64>>, Vec<f64>) {
+    let d = opts.offset;
+    let mut inputs = Vec::with_capacity(3 * points.len());
+    let mut targets = Vec::with_capacity(3 * points.len());
+    let stride = points.len().div_ceil(opts.max_contacts).max(1);
+    for (p, n) in points.iter().zip(normals).step_by(stride) {
+        inputs.extend([*p, p + n * d, p - n * d]);
+        targets.extend([0.0, -d, d]);
+    }
+    (inputs, targets)
+}
+
+/// The kernel matrix of the observations with the noise, factored.
+fn factor(
+    inputs: &[Vector3<f64>],
+    opts: &ImplicitOptions,
+) -> Result<Cholesky<f64, Dyn>, LearnError> {
+    let m = inputs.len();
+    let mut k = DMatrix::from_fn(m, m, |i, j| se(&inputs[i], &inputs[j], opts));
+    for i in 0..m {
+        k[(i, i)] += opts.noise.powi(2);
+    }
+    Cholesky::new(k).ok_or_else(|| {
+        LearnError::Degenerate("the implicit surface's kernel matrix is singular".into())
+    })
+}
+
+/// The posterior deviation of the process observed at the contacts
+/// (inward normals), without a prior or a fit.
+pub fn uncertainty(
+    points: &[Vector3<f64>],
+    normals: &[Vector3<f64>],
+    opts: &ImplicitOptions,
+) -> Result<Uncertainty, LearnError> {
+    opts.check()?;
+    let (inputs, _) = observations(points, normals, opts);
+    let chol = factor(&inputs, opts)?;
+    Ok(Uncertainty {
+        inputs,
+        chol,
+        opts: *opts,
+    })
 }
 
 /// Conditions the process on the contacts (inward normals).
@@ -152,22 +225,9 @@ pub fn condition(
     opts: &ImplicitOptions,
 ) -> Result<Gpis, LearnError> {
     opts.check()?;
-    let d = opts.offset;
-    let mut inputs = Vec::with_capacity(3 * points.len());
-    let mut targets = Vec::with_capacity(3 * points.len());
-    let stride = points.len().div_ceil(opts.max_contacts).max(1);
-    for (p, n) in points.iter().zip(normals).step_by(stride) {
-        inputs.extend([*p, p + n * d, p - n * d]);
-        targets.extend([0.0, -d, d]);
-    }
+    let (inputs, targets) = observations(points, normals, opts);
     let m = inputs.len();
-    let mut k = DMatrix::from_fn(m, m, |i, j| se(&inputs[i], &inputs[j], opts));
-    for i in 0..m {
-        k[(i, i)] += opts.noise.powi(2);
-    }
-    let chol = Cholesky::new(k).ok_or_else(|| {
-        LearnError::Degenerate("the implicit surface's kernel matrix is singular".into())
-    })?;
+    let chol = factor(&inputs, opts)?;
     let resid = DVector::from_iterator(
         m,
         inputs
