@@ -41,6 +41,8 @@ enum Command {
     Batch(Box<cmd::batch::BatchArgs>),
     /// Join the folders of batch shards into one.
     Merge(cmd::merge::MergeArgs),
+    /// A long-running service: quality, analyze, plan, feel_update and hand_fk requests as JSON lines, on stdin/stdout or TCP.
+    Serve(cmd::serve::ServeArgs),
 }
 
 fn main() -> ExitCode {
@@ -65,6 +67,7 @@ fn main() -> ExitCode {
         Command::Feel(args) => cmd::feel::run(*args),
         Command::Batch(args) => cmd::batch::run(*args),
         Command::Merge(args) => cmd::merge::run(args),
+        Command::Serve(args) => cmd::serve::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -12,4 +12,5 @@ mod plan_config;
 mod plan_print;
 pub mod quality;
 mod quality_table;
+pub mod serve;
 mod summary;
