@@ -15,13 +15,20 @@ const BIN: &str = env!("CARGO_BIN_EXE_feelgrasp");
 
 /// Runs a command of the binary; its output.
 fn cli(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("the binary runs")
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("the binary runs")
 }
 
 /// What a command prints with `--json`, parsed.
 fn cli_json(args: &[&str]) -> Value {
     let o = cli(args);
-    assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     serde_json::from_slice(&o.stdout).expect("the command prints JSON")
 }
 
@@ -40,7 +47,10 @@ fn serve(args: &[&str], input: &[u8]) -> (HashMap<String, Value>, Vec<Value>, Ou
     let input = input.to_vec();
     let feeder = std::thread::spawn(move || stdin.write_all(&input));
     let out = child.wait_with_output().unwrap();
-    feeder.join().unwrap().expect("the service reads all its input");
+    feeder
+        .join()
+        .unwrap()
+        .expect("the service reads all its input");
     let all: Vec<Value> = String::from_utf8(out.stdout.clone())
         .expect("answers are UTF-8")
         .lines()
@@ -50,14 +60,20 @@ fn serve(args: &[&str], input: &[u8]) -> (HashMap<String, Value>, Vec<Value>, Ou
     for a in &all {
         if !a["id"].is_null() {
             let id = a["id"].to_string();
-            assert!(by_id.insert(id.clone(), a.clone()).is_none(), "{id} answered twice");
+            assert!(
+                by_id.insert(id.clone(), a.clone()).is_none(),
+                "{id} answered twice"
+            );
         }
     }
     (by_id, all, out)
 }
 
 fn lines(requests: &[Value]) -> Vec<u8> {
-    requests.iter().flat_map(|r| format!("{r}\n").into_bytes()).collect()
+    requests
+        .iter()
+        .flat_map(|r| format!("{r}\n").into_bytes())
+        .collect()
 }
 
 /// The result of request `id`, which must have succeeded.
@@ -90,24 +106,88 @@ fn answers_equal_what_the_commands_print() {
         json!({"id": "f2", "op": "hand_fk", "hand": "barrett_like"}),
     ];
     let (answers, all, out) = serve(&[], &lines(&requests));
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert_eq!(all.len(), requests.len());
     let g = grasp_file.to_str().unwrap();
     let q = joints.map(|x| x.to_string()).join(",");
     let expected = [
-        ("q1", cli_json(&["quality", "--example", "sphere-120", "--json"])),
-        ("q2", cli_json(&["quality", g, "--json", "--metrics", "force_closure,epsilon_l1,screw", "--twist", "0,0,1,0,0,0"])),
-        ("a1", cli_json(&["analyze", "builtin:box", "--json", "--max-sites", "20", "--seed", "3"])),
-        ("p1", cli_json(&["plan", "builtin:sphere", "--top", "2", "--no-timings", "--json"])),
-        ("p2", cli_json(&["plan", "builtin:box", "--hand", "barrett_like", "--goal", "hold", "--mu", "0.8",
-                          "--top", "1", "--no-timings", "--json"])),
+        (
+            "q1",
+            cli_json(&["quality", "--example", "sphere-120", "--json"]),
+        ),
+        (
+            "q2",
+            cli_json(&[
+                "quality",
+                g,
+                "--json",
+                "--metrics",
+                "force_closure,epsilon_l1,screw",
+                "--twist",
+                "0,0,1,0,0,0",
+            ]),
+        ),
+        (
+            "a1",
+            cli_json(&[
+                "analyze",
+                "builtin:box",
+                "--json",
+                "--max-sites",
+                "20",
+                "--seed",
+                "3",
+            ]),
+        ),
+        (
+            "p1",
+            cli_json(&[
+                "plan",
+                "builtin:sphere",
+                "--top",
+                "2",
+                "--no-timings",
+                "--json",
+            ]),
+        ),
+        (
+            "p2",
+            cli_json(&[
+                "plan",
+                "builtin:box",
+                "--hand",
+                "barrett_like",
+                "--goal",
+                "hold",
+                "--mu",
+                "0.8",
+                "--top",
+                "1",
+                "--no-timings",
+                "--json",
+            ]),
+        ),
         ("f1", cli_json(&["hand", "fk", "--joints", &q, "--json"])),
-        ("f2", cli_json(&["hand", "fk", "--hand", "barrett_like", "--json"])),
+        (
+            "f2",
+            cli_json(&["hand", "fk", "--hand", "barrett_like", "--json"]),
+        ),
     ];
     for (id, want) in &expected {
-        assert_eq!(result(&answers, id), want, "{id} differs from the command's output");
+        assert_eq!(
+            result(&answers, id),
+            want,
+            "{id} differs from the command's output"
+        );
     }
-    assert!(!result(&answers, "p1")["grasps"].as_array().unwrap().is_empty());
+    assert!(!result(&answers, "p1")["grasps"]
+        .as_array()
+        .unwrap()
+        .is_empty());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -123,22 +203,59 @@ fn bad_requests_name_the_field_and_the_service_carries_on() {
     let bad = [
         (json!({"op": "quality", "example": "sphere-120"}), "id"),
         (json!({"id": 1, "op": "teleport"}), "op"),
-        (json!({"id": 2, "op": "quality", "grasp": {"contacts": [{"point": [1, 0], "normal": [1, 0, 0]}]}}),
-         "grasp.contacts[0].point"),
-        (json!({"id": 3, "op": "quality", "grasp": {"contacts": [{"point": [1, 0, 0], "normal": [0, 0, 0]}]}}),
-         "grasp"),
-        (json!({"id": 4, "op": "quality", "example": "sphere-120", "metrics": ["epsilon_l1", "beauty"]}), "metrics[1]"),
-        (json!({"id": 5, "op": "plan", "mesh": "builtin:sphere", "mux": 0.5}), "mux"),
-        (json!({"id": 6, "op": "plan", "mesh": "builtin:sphere", "min_force": 30}), "max_force"),
-        (json!({"id": 7, "op": "plan", "mesh": "builtin:sphere", "goal": "juggle"}), "goal"),
-        (json!({"id": 8, "op": "plan", "mesh": "builtin:teapot"}), "mesh"),
+        (
+            json!({"id": 2, "op": "quality", "grasp": {"contacts": [{"point": [1, 0], "normal": [1, 0, 0]}]}}),
+            "grasp.contacts[0].point",
+        ),
+        (
+            json!({"id": 3, "op": "quality", "grasp": {"contacts": [{"point": [1, 0, 0], "normal": [0, 0, 0]}]}}),
+            "grasp",
+        ),
+        (
+            json!({"id": 4, "op": "quality", "example": "sphere-120", "metrics": ["epsilon_l1", "beauty"]}),
+            "metrics[1]",
+        ),
+        (
+            json!({"id": 5, "op": "plan", "mesh": "builtin:sphere", "mux": 0.5}),
+            "mux",
+        ),
+        (
+            json!({"id": 6, "op": "plan", "mesh": "builtin:sphere", "min_force": 30}),
+            "max_force",
+        ),
+        (
+            json!({"id": 7, "op": "plan", "mesh": "builtin:sphere", "goal": "juggle"}),
+            "goal",
+        ),
+        (
+            json!({"id": 8, "op": "plan", "mesh": "builtin:teapot"}),
+            "mesh",
+        ),
         (json!({"id": 9, "op": "plan"}), "mesh"),
-        (json!({"id": 10, "op": "analyze", "mesh": "builtin:box", "units": "inch"}), "units"),
-        (json!({"id": 11, "op": "hand_fk", "joints": [0, 0]}), "joints"),
-        (json!({"id": 12, "op": "hand_fk", "joints": [9, 0, 0, 0, 0, 0, 0]}), "joints"),
-        (json!({"id": 13, "op": "hand_fk", "hand": "octopus"}), "hand"),
-        (json!({"id": 14, "op": "hand_fk", "joints": "0,0"}), "joints"),
-        (json!({"id": 15, "op": "plan", "mesh": "builtin:sphere", "time_limit": "soon"}), "time_limit"),
+        (
+            json!({"id": 10, "op": "analyze", "mesh": "builtin:box", "units": "inch"}),
+            "units",
+        ),
+        (
+            json!({"id": 11, "op": "hand_fk", "joints": [0, 0]}),
+            "joints",
+        ),
+        (
+            json!({"id": 12, "op": "hand_fk", "joints": [9, 0, 0, 0, 0, 0, 0]}),
+            "joints",
+        ),
+        (
+            json!({"id": 13, "op": "hand_fk", "hand": "octopus"}),
+            "hand",
+        ),
+        (
+            json!({"id": 14, "op": "hand_fk", "joints": "0,0"}),
+            "joints",
+        ),
+        (
+            json!({"id": 15, "op": "plan", "mesh": "builtin:sphere", "time_limit": "soon"}),
+            "time_limit",
+        ),
     ];
     for (request, _) in &bad {
         input.extend_from_slice(format!("{request}\n").as_bytes());
@@ -146,14 +263,33 @@ fn bad_requests_name_the_field_and_the_service_carries_on() {
     // A last request without its newline is still a request.
     input.extend_from_slice(br#"{"id": "last", "op": "quality", "example": "cube-seven"}"#);
     let (answers, all, out) = serve(&["--max-line", "4096"], &input);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     // One answer per line that is not blank.
     assert_eq!(all.len(), 4 + bad.len() + 1);
-    let kinds: Vec<&str> = all.iter().filter(|a| a["id"].is_null()).map(|a| a["error"]["kind"].as_str().unwrap()).collect();
-    assert_eq!(kinds.iter().filter(|k| **k == "bad_request").count(), 4, "{kinds:?}");
+    let kinds: Vec<&str> = all
+        .iter()
+        .filter(|a| a["id"].is_null())
+        .map(|a| a["error"]["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        kinds.iter().filter(|k| **k == "bad_request").count(),
+        4,
+        "{kinds:?}"
+    );
     assert_eq!(kinds.iter().filter(|k| **k == "line_too_long").count(), 1);
-    let null_id_fields: Vec<&Value> = all.iter().filter(|a| a["id"].is_null()).map(|a| &a["error"]["field"]).collect();
-    assert!(null_id_fields.contains(&&json!("id")), "the request without an id is named");
+    let null_id_fields: Vec<&Value> = all
+        .iter()
+        .filter(|a| a["id"].is_null())
+        .map(|a| &a["error"]["field"])
+        .collect();
+    assert!(
+        null_id_fields.contains(&&json!("id")),
+        "the request without an id is named"
+    );
     for (request, field) in &bad[1..] {
         let a = &answers[&request["id"].to_string()];
         assert_eq!(a["ok"], false, "{request}: {a}");
@@ -168,10 +304,22 @@ fn bad_requests_name_the_field_and_the_service_carries_on() {
 #[test]
 fn what_the_service_refuses_the_command_refuses_with_exit_code_2() {
     let cases: [(&[&str], Value); 4] = [
-        (&["plan", "builtin:sphere", "--min-force", "30"], json!({"op": "plan", "mesh": "builtin:sphere", "min_force": 30})),
-        (&["plan", "builtin:teapot"], json!({"op": "plan", "mesh": "builtin:teapot"})),
-        (&["hand", "fk", "--joints", "0,0"], json!({"op": "hand_fk", "joints": [0, 0]})),
-        (&["analyze", "builtin:box", "--site-spacing", "-1"], json!({"op": "analyze", "mesh": "builtin:box", "site_spacing": -1})),
+        (
+            &["plan", "builtin:sphere", "--min-force", "30"],
+            json!({"op": "plan", "mesh": "builtin:sphere", "min_force": 30}),
+        ),
+        (
+            &["plan", "builtin:teapot"],
+            json!({"op": "plan", "mesh": "builtin:teapot"}),
+        ),
+        (
+            &["hand", "fk", "--joints", "0,0"],
+            json!({"op": "hand_fk", "joints": [0, 0]}),
+        ),
+        (
+            &["analyze", "builtin:box", "--site-spacing", "-1"],
+            json!({"op": "analyze", "mesh": "builtin:box", "site_spacing": -1}),
+        ),
     ];
     let requests: Vec<Value> = cases
         .iter()
@@ -185,7 +333,11 @@ fn what_the_service_refuses_the_command_refuses_with_exit_code_2() {
     let (answers, _, _) = serve(&[], &lines(&requests));
     for (k, (args, _)) in cases.iter().enumerate() {
         assert_eq!(cli(args).status.code(), Some(2), "{args:?}");
-        assert_eq!(answers[&k.to_string()]["error"]["kind"], "bad_request", "{args:?}");
+        assert_eq!(
+            answers[&k.to_string()]["error"]["kind"],
+            "bad_request",
+            "{args:?}"
+        );
     }
 }
 
@@ -197,7 +349,10 @@ fn wait_for_exit(child: &mut Child) -> std::process::ExitStatus {
         if let Some(status) = child.try_wait().unwrap() {
             return status;
         }
-        assert!(start.elapsed() < Duration::from_secs(120), "the service did not stop");
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "the service did not stop"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
 }
@@ -214,7 +369,11 @@ fn a_time_limit_answers_timeout_once_and_the_service_goes_on() {
     ];
     let (answers, all, out) = serve(&["--workers", "1"], &lines(&requests));
     assert!(out.status.success());
-    assert_eq!(all.len(), 3, "one answer each, none for the plan's late result: {all:?}");
+    assert_eq!(
+        all.len(),
+        3,
+        "one answer each, none for the plan's late result: {all:?}"
+    );
     for id in ["slow", "queued"] {
         let a = &answers[&json!(id).to_string()];
         assert_eq!(a["error"]["kind"], "timeout", "{a}");
@@ -252,7 +411,10 @@ fn shutdown_answers_what_was_read_and_ends_the_service() {
     assert!(status.success());
     let mut text = String::new();
     std::io::Read::read_to_string(&mut child.stdout.take().unwrap(), &mut text).unwrap();
-    let ids: Vec<Value> = text.lines().map(|l| serde_json::from_str::<Value>(l).unwrap()["id"].clone()).collect();
+    let ids: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str::<Value>(l).unwrap()["id"].clone())
+        .collect();
     let mut sorted = ids.clone();
     sorted.sort_by_key(|v| v.as_i64());
     assert_eq!(sorted, [json!(1), json!(2), json!(3)], "{text}");

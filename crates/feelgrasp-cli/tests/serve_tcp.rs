@@ -16,8 +16,15 @@ const BIN: &str = env!("CARGO_BIN_EXE_feelgrasp");
 const CLIENTS: usize = 8;
 const PER_CLIENT: usize = 1250;
 const EXAMPLES: [&str; 9] = [
-    "sphere-120", "sphere-120-frictionless", "antipodal-hard", "antipodal-soft", "sphere-0-60-120",
-    "sphere-0-90-180", "cube-faces", "cube-seven", "cube-twelve",
+    "sphere-120",
+    "sphere-120-frictionless",
+    "antipodal-hard",
+    "antipodal-soft",
+    "sphere-0-60-120",
+    "sphere-0-90-180",
+    "cube-faces",
+    "cube-seven",
+    "cube-twelve",
 ];
 const JOINTS: [f64; 7] = [0.0, 0.3, 0.2, 0.5, 0.4, 0.5, 0.4];
 
@@ -38,7 +45,9 @@ impl Server {
             .spawn()
             .expect("the binary runs");
         let mut first = String::new();
-        BufReader::new(child.stdout.as_mut().unwrap()).read_line(&mut first).unwrap();
+        BufReader::new(child.stdout.as_mut().unwrap())
+            .read_line(&mut first)
+            .unwrap();
         let said: Value = serde_json::from_str(&first).expect("the address comes first, as JSON");
         let addr = said["listening"].as_str().unwrap().to_string();
         Server { child, addr }
@@ -63,13 +72,19 @@ impl Server {
         let mut ack = String::new();
         BufReader::new(&s).read_line(&mut ack).unwrap();
         let ack: Value = serde_json::from_str(&ack).unwrap();
-        assert_eq!(ack, json!({"id": "bye", "ok": true, "result": {"shutdown": true}}));
+        assert_eq!(
+            ack,
+            json!({"id": "bye", "ok": true, "result": {"shutdown": true}})
+        );
         let start = Instant::now();
         loop {
             if let Some(status) = self.child.try_wait().unwrap() {
                 return status.success();
             }
-            assert!(start.elapsed() < Duration::from_secs(120), "the service did not stop");
+            assert!(
+                start.elapsed() < Duration::from_secs(120),
+                "the service did not stop"
+            );
             std::thread::sleep(Duration::from_millis(20));
         }
     }
@@ -85,7 +100,11 @@ impl Drop for Server {
 /// What the command prints with `--json` for these arguments.
 fn cli_json(args: &[String]) -> Value {
     let o = Command::new(BIN).args(args).output().unwrap();
-    assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     serde_json::from_slice(&o.stdout).unwrap()
 }
 
@@ -104,21 +123,33 @@ fn mixed(i: usize) -> (Value, Expect) {
         0..=7 => {
             let name = EXAMPLES[(i / 20) % EXAMPLES.len()];
             let (metrics, flag) = match (i / 20 / EXAMPLES.len()) % 3 {
-                0 => (json!(["force_closure", "epsilon_l1"]), "force_closure,epsilon_l1"),
-                1 => (json!(["rank", "sigma", "contact_plane"]), "rank,sigma,contact_plane"),
+                0 => (
+                    json!(["force_closure", "epsilon_l1"]),
+                    "force_closure,epsilon_l1",
+                ),
+                1 => (
+                    json!(["rank", "sigma", "contact_plane"]),
+                    "rank,sigma,contact_plane",
+                ),
                 _ => (Value::Null, ""),
             };
             let mut args = s(&["quality", "--example", name, "--json"]);
             if !flag.is_empty() {
                 args.extend(s(&["--metrics", flag]));
             }
-            (json!({"op": "quality", "example": name, "metrics": metrics}), Expect::Cli(args))
+            (
+                json!({"op": "quality", "example": name, "metrics": metrics}),
+                Expect::Cli(args),
+            )
         }
         8..=11 => {
             let t = (i % 5) as f64 / 4.0;
             let q = JOINTS.map(|x| x * t);
             let text = q.map(|x| x.to_string()).join(",");
-            (json!({"op": "hand_fk", "joints": q}), Expect::Cli(s(&["hand", "fk", "--joints", &text, "--json"])))
+            (
+                json!({"op": "hand_fk", "joints": q}),
+                Expect::Cli(s(&["hand", "fk", "--joints", &text, "--json"])),
+            )
         }
         12 | 13 => (
             json!({"op": "feel_update", "joints": JOINTS,
@@ -129,19 +160,50 @@ fn mixed(i: usize) -> (Value, Expect) {
         ),
         14 => (
             json!({"op": "analyze", "mesh": "builtin:sphere", "max_sites": 10}),
-            Expect::Cli(s(&["analyze", "builtin:sphere", "--max-sites", "10", "--json"])),
+            Expect::Cli(s(&[
+                "analyze",
+                "builtin:sphere",
+                "--max-sites",
+                "10",
+                "--json",
+            ])),
         ),
-        15 => (json!({"op": "hand_fk", "joints": [1, 2]}), Expect::Error("joints")),
-        16 => (json!({"op": "quality", "example": "sphere-120", "metrics": ["speed"]}), Expect::Error("metrics[0]")),
-        17 => (json!({"op": "feel_update", "joints": JOINTS, "palm_pose": {"position": [0, 0, 0], "quaternion": [1, 0, 0, 0]},
-                      "readings": [{"name": "f9_d9", "pressure": 1}]}), Expect::Error("readings[0].name")),
+        15 => (
+            json!({"op": "hand_fk", "joints": [1, 2]}),
+            Expect::Error("joints"),
+        ),
+        16 => (
+            json!({"op": "quality", "example": "sphere-120", "metrics": ["speed"]}),
+            Expect::Error("metrics[0]"),
+        ),
+        17 => (
+            json!({"op": "feel_update", "joints": JOINTS, "palm_pose": {"position": [0, 0, 0], "quaternion": [1, 0, 0, 0]},
+                      "readings": [{"name": "f9_d9", "pressure": 1}]}),
+            Expect::Error("readings[0].name"),
+        ),
         18 => (json!({"op": "levitate"}), Expect::Error("op")),
         _ if i % 2000 == 19 => (
             json!({"op": "plan", "mesh": "builtin:sphere", "top": 1, "no_timings": true}),
-            Expect::Cli(s(&["plan", "builtin:sphere", "--top", "1", "--no-timings", "--json"])),
+            Expect::Cli(s(&[
+                "plan",
+                "builtin:sphere",
+                "--top",
+                "1",
+                "--no-timings",
+                "--json",
+            ])),
         ),
-        _ => (json!({"op": "quality", "example": "cube-seven", "metrics": ["form_closure"]}),
-              Expect::Cli(s(&["quality", "--example", "cube-seven", "--metrics", "form_closure", "--json"]))),
+        _ => (
+            json!({"op": "quality", "example": "cube-seven", "metrics": ["form_closure"]}),
+            Expect::Cli(s(&[
+                "quality",
+                "--example",
+                "cube-seven",
+                "--metrics",
+                "form_closure",
+                "--json",
+            ])),
+        ),
     }
 }
 
@@ -163,8 +225,14 @@ fn run_client(server: &Server, c: usize) -> HashMap<String, Value> {
     let mut answers = HashMap::new();
     for line in BufReader::new(&stream).lines() {
         let a: Value = serde_json::from_str(&line.unwrap()).expect("an answer is JSON");
-        let id = a["id"].as_str().expect("every answer has its request's id").to_string();
-        assert!(answers.insert(id.clone(), a).is_none(), "{id} answered twice");
+        let id = a["id"]
+            .as_str()
+            .expect("every answer has its request's id")
+            .to_string();
+        assert!(
+            answers.insert(id.clone(), a).is_none(),
+            "{id} answered twice"
+        );
     }
     sender.join().unwrap();
     answers
@@ -197,24 +265,42 @@ fn misbehave(server: &Server) {
             let mut line = String::new();
             r.read_line(&mut line).unwrap();
             let a: Value = serde_json::from_str(&line).unwrap();
-            assert_eq!((a["id"].clone(), a["error"]["kind"].clone()), (Value::Null, json!("bad_request")), "{a}");
+            assert_eq!(
+                (a["id"].clone(), a["error"]["kind"].clone()),
+                (Value::Null, json!("bad_request")),
+                "{a}"
+            );
         }
         // An oversized line, then a good request on the same connection.
         s.write_all(&vec![b'{'; 300_000]).unwrap();
-        writeln!(s, "\n{}", json!({"id": round, "op": "quality", "example": "sphere-120", "metrics": ["rank"]})).unwrap();
+        writeln!(
+            s,
+            "\n{}",
+            json!({"id": round, "op": "quality", "example": "sphere-120", "metrics": ["rank"]})
+        )
+        .unwrap();
         let mut line = String::new();
         r.read_line(&mut line).unwrap();
-        assert_eq!(serde_json::from_str::<Value>(&line).unwrap()["error"]["kind"], "line_too_long");
+        assert_eq!(
+            serde_json::from_str::<Value>(&line).unwrap()["error"]["kind"],
+            "line_too_long"
+        );
         line.clear();
         r.read_line(&mut line).unwrap();
-        assert_eq!(serde_json::from_str::<Value>(&line).unwrap()["ok"], true, "{line}");
+        assert_eq!(
+            serde_json::from_str::<Value>(&line).unwrap()["ok"],
+            true,
+            "{line}"
+        );
         // Half a line, then gone.
         let mut s = server.connect();
         s.write_all(br#"{"id": "half", "op": "qual"#).unwrap();
         drop(s);
         // Requests, then gone without reading an answer (a reset).
         let mut s = server.connect();
-        let burst: String = (0..200).map(|k| format!("{}\n", json!({"id": k, "op": "hand_fk"}))).collect();
+        let burst: String = (0..200)
+            .map(|k| format!("{}\n", json!({"id": k, "op": "hand_fk"})))
+            .collect();
         s.write_all(burst.as_bytes()).unwrap();
         drop(s);
         // A connection and nothing else.
@@ -226,10 +312,14 @@ fn misbehave(server: &Server) {
 fn ten_thousand_mixed_requests_from_eight_clients_each_answered_once() {
     let server = Server::start(&["--max-line", "65536"]);
     let answers: Vec<HashMap<String, Value>> = std::thread::scope(|scope| {
-        let clients: Vec<_> = (0..CLIENTS).map(|c| scope.spawn({
-            let server = &server;
-            move || run_client(server, c)
-        })).collect();
+        let clients: Vec<_> = (0..CLIENTS)
+            .map(|c| {
+                scope.spawn({
+                    let server = &server;
+                    move || run_client(server, c)
+                })
+            })
+            .collect();
         scope.spawn(|| misbehave(&server));
         clients.into_iter().map(|h| h.join().unwrap()).collect()
     });
@@ -238,14 +328,22 @@ fn ten_thousand_mixed_requests_from_eight_clients_each_answered_once() {
     let mut same: HashMap<String, Value> = HashMap::new();
     let mut total = 0;
     for (c, answers) in answers.iter().enumerate() {
-        assert_eq!(answers.len(), PER_CLIENT, "client {c}: answers lost or foreign");
+        assert_eq!(
+            answers.len(),
+            PER_CLIENT,
+            "client {c}: answers lost or foreign"
+        );
         for k in 0..PER_CLIENT {
             let id = format!("c{c}-{k}");
-            let a = answers.get(&id).unwrap_or_else(|| panic!("{id} not answered"));
+            let a = answers
+                .get(&id)
+                .unwrap_or_else(|| panic!("{id} not answered"));
             let (body, expect) = mixed(c * PER_CLIENT + k);
             match expect {
                 Expect::Cli(args) => {
-                    let want = expected.entry(args.join(" ")).or_insert_with(|| cli_json(&args));
+                    let want = expected
+                        .entry(args.join(" "))
+                        .or_insert_with(|| cli_json(&args));
                     assert_eq!(a["ok"], true, "{id}: {a}");
                     assert_eq!(&a["result"], want, "{id}: {body}");
                 }
@@ -255,7 +353,9 @@ fn ten_thousand_mixed_requests_from_eight_clients_each_answered_once() {
                 }
                 Expect::Same => {
                     assert_eq!(a["ok"], true, "{id}: {a}");
-                    let first = same.entry(body.to_string()).or_insert_with(|| a["result"].clone());
+                    let first = same
+                        .entry(body.to_string())
+                        .or_insert_with(|| a["result"].clone());
                     assert_eq!(&a["result"], first, "{id}");
                 }
             }
@@ -264,7 +364,10 @@ fn ten_thousand_mixed_requests_from_eight_clients_each_answered_once() {
     }
     assert_eq!(total, 10_000);
     let felt = same.values().next().expect("feel_update was in the mix");
-    assert_eq!(felt["lit"], 2, "the reading under the threshold is not lit: {felt}");
+    assert_eq!(
+        felt["lit"], 2,
+        "the reading under the threshold is not lit: {felt}"
+    );
     assert!(server.shut_down(), "the service exits with success");
 }
 
@@ -286,7 +389,14 @@ fn a_client_over_the_limit_is_told_busy_and_shutdown_closes_idle_clients() {
     BufReader::new(&third).read_line(&mut line).unwrap();
     let busy: Value = serde_json::from_str(&line).unwrap();
     assert_eq!(busy["error"]["kind"], "busy", "{busy}");
-    assert!(server.shut_down_on(second), "the service exits with success");
+    assert!(
+        server.shut_down_on(second),
+        "the service exits with success"
+    );
     line.clear();
-    assert_eq!(BufReader::new(&idle).read_line(&mut line).unwrap(), 0, "the idle client sees the end");
+    assert_eq!(
+        BufReader::new(&idle).read_line(&mut line).unwrap(),
+        0,
+        "the idle client sees the end"
+    );
 }

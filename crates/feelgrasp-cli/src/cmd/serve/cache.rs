@@ -17,9 +17,12 @@ use crate::cmd::hand_input::Loaded;
 /// One entry: loaded once, by the first request that needs it.
 type Slot<V> = Arc<OnceLock<Result<Arc<V>, Failure>>>;
 
+/// The entries, oldest first.
+type Entries<V> = VecDeque<(String, Slot<V>)>;
+
 /// Values of type `V` by key, at most `capacity` of them.
 pub struct Cache<V> {
-    entries: Mutex<VecDeque<(String, Slot<V>)>>,
+    entries: Mutex<Entries<V>>,
     capacity: usize,
 }
 
@@ -66,7 +69,7 @@ impl<V> Cache<V> {
         self.entries.lock().map(|e| e.len()).unwrap_or(0)
     }
 
-    fn lock(&self) -> Result<std::sync::MutexGuard<'_, VecDeque<(String, Slot<V>)>>, Failure> {
+    fn lock(&self) -> Result<std::sync::MutexGuard<'_, Entries<V>>, Failure> {
         self.entries
             .lock()
             .map_err(|_| Failure::of(Kind::Failed, "a cache was left broken by a failure"))
