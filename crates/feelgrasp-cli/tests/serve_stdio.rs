@@ -104,6 +104,9 @@ fn answers_equal_what_the_commands_print() {
                "mu": 0.8, "top": 1, "no_timings": true}),
         json!({"id": "f1", "op": "hand_fk", "joints": joints}),
         json!({"id": "f2", "op": "hand_fk", "hand": "barrett_like"}),
+        // Joints by name, as plans write `joint_angles`.
+        json!({"id": "f3", "op": "hand_fk", "joints": {"f0_j0": 0.1, "f0_j2": 0.3, "f0_j3": 0.2, "f1_j2": 0.5,
+                                                          "f1_j3": 0.4, "f2_j2": 0.5, "f2_j3": 0.4}}),
     ];
     let (answers, all, out) = serve(&[], &lines(&requests));
     assert!(

@@ -17,7 +17,7 @@ use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vect
 use serde::Deserialize;
 use serde_json::{json, Value};
 
-use super::ops::{hand, to_json};
+use super::ops::{hand, joint_vector, to_json};
 use super::protocol::Failure;
 use super::service::Service;
 use crate::cmd::hand_input::lib;
@@ -31,7 +31,7 @@ pub struct FeelUpdateRequest {
     hand: Option<String>,
     side: Option<String>,
     params: Option<String>,
-    joints: Vec<f64>,
+    joints: Value,
     palm_pose: Pose,
     readings: Vec<Reading>,
     stiffness: Option<f64>,
@@ -115,8 +115,9 @@ pub fn feel_update(service: &Service, r: FeelUpdateRequest) -> Result<String, Fa
         "threshold",
     )?;
     let palm = r.palm_pose.isometry()?;
+    let q = joint_vector(m, Some(&r.joints))?;
     let links = m
-        .link_poses(&r.joints)
+        .link_poses(&q)
         .map_err(|e| Failure::from_cli(&lib(e), "joints"))?;
     let mut seen = HashSet::new();
     let mut readings = Vec::with_capacity(r.readings.len());

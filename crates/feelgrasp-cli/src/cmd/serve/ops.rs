@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::Parser;
+use feelgrasp::hand::HandModel;
 use feelgrasp::object::{self, Analysis, AnalyzeOptions, LoadOptions, Mesh, ObjectError};
 use feelgrasp::plan::{FreeRegion, Gripper};
 use feelgrasp::{analyze as analyze_grasp, AnalysisOptions, GraspSpec};
@@ -254,7 +255,51 @@ pub struct HandFkRequest {
     hand: Option<String>,
     side: Option<String>,
     params: Option<String>,
-    joints: Option<Vec<f64>>,
+    joints: Option<Value>,
+}
+
+/// The joint vector `joints` gives: a list in model order (as `hand info`
+/// lists the joints), or an object by joint name (as plans write
+/// `joint_angles`); all zero when absent. Limits are checked by the hand.
+pub fn joint_vector(m: &HandModel, joints: Option<&Value>) -> Result<Vec<f64>, Failure> {
+    let number = |v: &Value, field: String| {
+        v.as_f64()
+            .ok_or_else(|| Failure::bad(field, format!("expected a number of radians, got {v}")))
+    };
+    match joints {
+        None => Ok(vec![0.0; m.dof()]),
+        Some(Value::Array(list)) => list
+            .iter()
+            .enumerate()
+            .map(|(k, v)| number(v, format!("joints[{k}]")))
+            .collect(),
+        Some(Value::Object(named)) => {
+            let names: Vec<&str> = m.free_joints().map(|j| j.name.as_str()).collect();
+            if let Some(unknown) = named.keys().find(|k| !names.contains(&k.as_str())) {
+                return Err(Failure::bad(
+                    format!("joints.{unknown}"),
+                    format!(
+                        "hand {} has no joint {unknown:?}; its joints: {}",
+                        m.name,
+                        names.join(", ")
+                    ),
+                ));
+            }
+            names
+                .iter()
+                .map(|n| match named.get(*n) {
+                    Some(v) => number(v, format!("joints.{n}")),
+                    None => Err(Failure::bad("joints", format!("joint {n:?} is missing"))),
+                })
+                .collect()
+        }
+        Some(other) => Err(Failure::bad(
+            "joints",
+            format!(
+                "expected a list of numbers (model order) or an object by joint name, got {other}"
+            ),
+        )),
+    }
 }
 
 fn hand_fk(service: &Service, r: HandFkRequest) -> Result<String, Failure> {
@@ -265,7 +310,7 @@ fn hand_fk(service: &Service, r: HandFkRequest) -> Result<String, Failure> {
         r.params.as_deref(),
     )?;
     let m = &h.model;
-    let q = r.joints.unwrap_or_else(|| vec![0.0; m.dof()]);
+    let q = joint_vector(m, r.joints.as_ref())?;
     let poses = m
         .link_poses(&q)
         .map_err(|e| Failure::from_cli(&lib(e), "joints"))?;
