@@ -29,6 +29,8 @@ GRASP = {
 }
 
 KINDS = {
+    # Refused by the reading thread itself: the transport and one hand-off.
+    "baseline: unknown op (no worker)": {"op": "none"},
     "quality, force_closure + epsilon_l1": {
         "op": "quality", "grasp": GRASP, "metrics": ["force_closure", "epsilon_l1"]},
     "quality, force_closure": {"op": "quality", "grasp": GRASP, "metrics": ["force_closure"]},
@@ -74,12 +76,26 @@ def main():
                 t1 = time.perf_counter_ns()
                 if k == 0:
                     got = json.loads(answer)
-                    assert got["id"] == next_id and got["ok"], got
+                    assert got["id"] == next_id and got["ok"] == (body["op"] != "none"), got
                 if k >= args.warmup:
                     times.append((t1 - t0) / 1000.0)
             times.sort()
             print(f"{name:40} {len(times):7d} {statistics.median(times):10.1f} "
                   f"{percentile(times, 0.99):9.1f} {statistics.fmean(times):9.1f}")
+        print()
+        print("the same quality work without the service (feelgrasp quality --jsonl, "
+              f"{args.count} lines, wall time per line):")
+        for name, body in KINDS.items():
+            if body["op"] != "quality":
+                continue
+            cmd = [args.feelgrasp, "quality", "--jsonl", "-"]
+            if "metrics" in body:
+                cmd += ["--metrics", ",".join(body["metrics"])]
+            text = (json.dumps(GRASP) + "\n") * args.count
+            t0 = time.perf_counter_ns()
+            subprocess.run(cmd, input=text, text=True, stdout=subprocess.DEVNULL, check=True)
+            t1 = time.perf_counter_ns()
+            print(f"  {name:40} {(t1 - t0) / 1000.0 / args.count:9.1f} µs")
         next_id += 1
         sock.sendall((json.dumps({"id": next_id, "op": "shutdown"}) + "\n").encode())
         reader.readline()

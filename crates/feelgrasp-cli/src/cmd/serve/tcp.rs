@@ -16,6 +16,10 @@ use super::protocol::{answer, Failure, Kind};
 use super::service::{run_session, Service};
 use crate::exit::bad_input;
 
+/// A client that takes none of its answers for this long is dropped (its
+/// answers are discarded), so that it cannot hold the service at shutdown.
+const WRITE_TIMEOUT: Duration = Duration::from_secs(60);
+
 /// The connections being served, to stop their reading on shutdown.
 #[derive(Default)]
 struct Clients {
@@ -123,6 +127,7 @@ fn start_client(
     max_clients: usize,
 ) -> std::io::Result<()> {
     stream.set_nodelay(true)?;
+    stream.set_write_timeout(Some(WRITE_TIMEOUT))?;
     {
         let mut open = clients.open.lock().map_err(|_| std::io::ErrorKind::Other)?;
         if open.len() >= max_clients {
