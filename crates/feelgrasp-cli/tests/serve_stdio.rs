@@ -179,6 +179,7 @@ fn answers_equal_what_the_commands_print() {
             "f2",
             cli_json(&["hand", "fk", "--hand", "barrett_like", "--json"]),
         ),
+        ("f3", cli_json(&["hand", "fk", "--joints", &q, "--json"])),
     ];
     for (id, want) in &expected {
         assert_eq!(
@@ -212,7 +213,7 @@ fn bad_requests_name_the_field_and_the_service_carries_on() {
         ),
         (
             json!({"id": 3, "op": "quality", "grasp": {"contacts": [{"point": [1, 0, 0], "normal": [0, 0, 0]}]}}),
-            "grasp",
+            "grasp.contacts[0].normal",
         ),
         (
             json!({"id": 4, "op": "quality", "example": "sphere-120", "metrics": ["epsilon_l1", "beauty"]}),
@@ -258,6 +259,49 @@ fn bad_requests_name_the_field_and_the_service_carries_on() {
         (
             json!({"id": 15, "op": "plan", "mesh": "builtin:sphere", "time_limit": "soon"}),
             "time_limit",
+        ),
+        (
+            json!({"id": 16, "op": "hand_fk", "joints": [0, "x", 0, 0, 0, 0, 0]}),
+            "joints[1]",
+        ),
+        (
+            json!({"id": 17, "op": "hand_fk", "joints": {"f9_j9": 0}}),
+            "joints.f9_j9",
+        ),
+        (
+            json!({"id": 18, "op": "feel_update", "joints": [0, 0, 0, 0, 0, 0, 0], "readings": [],
+                   "palm_pose": {"position": [0, 0, 0], "quaternion": [0, 0, 0, 0]}}),
+            "palm_pose.quaternion",
+        ),
+        (
+            json!({"id": 19, "op": "feel_update", "joints": [0, 0, 0, 0, 0, 0, 0],
+                   "palm_pose": {"position": [0, 0, 0], "quaternion": [1, 0, 0, 0]},
+                   "readings": [{"name": "f0_d2_r0_c0", "pressure": -5}]}),
+            "readings[0].pressure",
+        ),
+        (
+            json!({"id": 20, "op": "feel_update", "joints": [0, 0, 0, 0, 0, 0, 0],
+                   "palm_pose": {"position": [0, 0, 0], "quaternion": [1, 0, 0, 0]},
+                   "readings": [{"name": "f0_d2_r0_c0", "pressure": 5}, {"name": "f0_d2_r0_c0", "pressure": 6}]}),
+            "readings[1].name",
+        ),
+        (
+            json!({"id": 21, "op": "feel_update", "joints": [0, 0, 0, 0, 0, 0, 0], "readings": []}),
+            "palm_pose",
+        ),
+        (
+            json!({"id": 22, "op": "plan", "mesh": "builtin:box", "goal": "manipulate",
+                   "task": "/no/such/task.json"}),
+            "task",
+        ),
+        (
+            json!({"id": 23, "op": "analyze", "mesh": "builtin:box", "scale": -1}),
+            "scale",
+        ),
+        (
+            json!({"id": 24, "op": "quality", "grasp": {"mu": -1,
+                   "contacts": [{"point": [1, 0, 0], "normal": [1, 0, 0]}]}}),
+            "grasp.mu",
         ),
     ];
     for (request, _) in &bad {

@@ -75,9 +75,7 @@ fn quality(r: QualityRequest) -> Result<String, Failure> {
         opts.limits.time_limit = Some(limit);
     }
     let grasp = match (r.grasp, r.example) {
-        (Some(spec), None) => spec
-            .build()
-            .map_err(|e| Failure::bad("grasp", format!("grasp.{e}")))?,
+        (Some(spec), None) => spec.build().map_err(|e| grasp_failure(&e.to_string()))?,
         (None, Some(name)) => feelgrasp::examples::example(&name)
             .ok_or_else(|| Failure::bad("example", format!("no example {name:?}")))?
             .build()
@@ -85,6 +83,22 @@ fn quality(r: QualityRequest) -> Result<String, Failure> {
         _ => return Err(Failure::bad("grasp", "give either grasp or example")),
     };
     to_json(&analyze_grasp(&grasp, &opts))
+}
+
+/// A grasp's error (``field `contacts[0].normal` is ...``) naming the
+/// field under `grasp`.
+fn grasp_failure(message: &str) -> Failure {
+    let named = message
+        .split_once("field `")
+        .and_then(|(_, rest)| rest.split_once('`'))
+        .map(|(path, _)| path);
+    match named {
+        Some(path) => Failure::bad(
+            format!("grasp.{path}"),
+            message.replacen("field `", "field `grasp.", 1),
+        ),
+        None => Failure::bad("grasp", message),
+    }
 }
 
 /// The parts `--metrics` names.
@@ -140,7 +154,7 @@ fn object_failure(e: ObjectError, default: &str) -> Failure {
         "max_poses",
     ]
     .into_iter()
-    .find(|f| message.starts_with(f))
+    .find(|f| message.starts_with(f) || message.starts_with(&format!("invalid {f}")))
     .unwrap_or(default);
     Failure::bad(field, message)
 }

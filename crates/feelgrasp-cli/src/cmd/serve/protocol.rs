@@ -112,7 +112,11 @@ impl Failure {
         if crate::exit::code_for(err) != crate::exit::BAD_INPUT {
             return Failure::of(Kind::Failed, message);
         }
-        match field_name_at(&original, 0) {
+        // A flag that opens the message, or one of its parts (`context: --task ...`).
+        let opening = std::iter::once(0)
+            .chain(original.match_indices(": ").map(|(i, _)| i + 2))
+            .find_map(|i| field_name_at(&original, i));
+        match opening {
             Some(flag) => Failure::bad(flag.replace('-', "_"), message),
             None => Failure::bad(field, message),
         }
@@ -336,6 +340,8 @@ mod tests {
         let f = Failure::from_cli(&e, "mesh");
         assert_eq!(f.field.as_deref(), Some("min_force"));
         assert_eq!(f.message, "min_force 3: must be below max_force");
+        let e = crate::exit::bad_input("--task").context("expected wrenches");
+        assert_eq!(Failure::from_cli(&e, "goal").field.as_deref(), Some("task"));
         let e = crate::exit::bad_input("builtin:nothing: no such built-in");
         assert_eq!(Failure::from_cli(&e, "mesh").field.as_deref(), Some("mesh"));
         let e = anyhow::anyhow!("disk on fire");
