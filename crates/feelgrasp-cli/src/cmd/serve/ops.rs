@@ -243,12 +243,6 @@ pub fn hand(
     params: Option<&str>,
 ) -> Result<Arc<Loaded>, Failure> {
     let name = hand.unwrap_or("pamh");
-    let mut argv = vec!["serve".to_string(), format!("--hand={name}")];
-    argv.extend(side.map(|s| format!("--side={s}")));
-    argv.extend(params.map(|p| format!("--params={p}")));
-    let choice = HandOnly::try_parse_from(argv)
-        .map_err(|e| Failure::bad("hand", e.to_string()))?
-        .hand;
     let default_side = Path::new(name).with_extension("hand.json");
     let key = format!(
         "{name}\0{side:?}\0{params:?}\0{}\0{}\0{}",
@@ -258,6 +252,13 @@ pub fn hand(
     );
     let field = if params.is_some() { "params" } else { "hand" };
     service.caches.hands.get_or_load(key, || {
+        // Read as the command line reads `--hand`, `--side`, `--params`.
+        let mut argv = vec!["serve".to_string(), format!("--hand={name}")];
+        argv.extend(side.map(|s| format!("--side={s}")));
+        argv.extend(params.map(|p| format!("--params={p}")));
+        let choice = HandOnly::try_parse_from(argv)
+            .map_err(|e| Failure::bad("hand", e.to_string()))?
+            .hand;
         load(&choice).map_err(|e| Failure::from_cli(&e, field))
     })
 }
