@@ -467,3 +467,27 @@ fn shutdown_answers_what_was_read_and_ends_the_service() {
     assert_eq!(sorted, [json!(1), json!(2), json!(3)], "{text}");
     drop(stdin);
 }
+
+#[test]
+fn bad_options_exit_with_code_2_naming_the_flag() {
+    let taken = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = taken.local_addr().unwrap().port().to_string();
+    for (args, flag) in [
+        (vec!["--workers", "0"], "--workers"),
+        (vec!["--max-line", "0"], "--max-line"),
+        (vec!["--listen", "no port here"], "--listen"),
+        (vec!["--listen", port.as_str()], "--listen"),
+    ] {
+        let o = Command::new(BIN)
+            .arg("serve")
+            .args(&args)
+            .stdin(Stdio::null())
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains(flag),
+            "{args:?}"
+        );
+    }
+}
