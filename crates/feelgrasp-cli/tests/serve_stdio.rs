@@ -408,11 +408,12 @@ fn wait_for_exit(child: &mut Child) -> std::process::ExitStatus {
 fn a_time_limit_answers_timeout_once_and_the_service_goes_on() {
     // One worker: the timed-out plan keeps it busy; the request queued
     // behind it with a short limit times out without running; the one
-    // after it is answered once the plan has finished in the background.
+    // after it (a limit it keeps) is answered once the plan has finished
+    // in the background, and the plan's late result is dropped.
     let requests = [
         json!({"id": "slow", "op": "plan", "mesh": "builtin:vase", "time_limit": 0.005}),
         json!({"id": "queued", "op": "quality", "example": "sphere-120", "time_limit": 0.001}),
-        json!({"id": "after", "op": "quality", "example": "antipodal-soft"}),
+        json!({"id": "after", "op": "quality", "example": "antipodal-soft", "time_limit": 600}),
     ];
     let (answers, all, out) = serve(&["--workers", "1"], &lines(&requests));
     assert!(out.status.success());

@@ -115,6 +115,7 @@ enum Expect {
     Cli(Vec<String>),
     Error(&'static str),
     Same, // no command prints it: every answer to the body must agree
+    Timeout,
 }
 
 fn mixed(i: usize) -> (Value, Expect) {
@@ -182,6 +183,11 @@ fn mixed(i: usize) -> (Value, Expect) {
             Expect::Error("readings[0].name"),
         ),
         18 => (json!({"op": "levitate"}), Expect::Error("op")),
+        // A plan with a time limit far too short for it.
+        _ if i % 4000 == 2019 => (
+            json!({"op": "plan", "mesh": "builtin:sphere", "time_limit": 0.001}),
+            Expect::Timeout,
+        ),
         _ if i % 2000 == 19 => (
             json!({"op": "plan", "mesh": "builtin:sphere", "top": 1, "no_timings": true}),
             Expect::Cli(s(&[
@@ -217,6 +223,11 @@ fn run_client(server: &Server, c: usize) -> HashMap<String, Value> {
         for k in 0..PER_CLIENT {
             let (mut body, _) = mixed(c * PER_CLIENT + k);
             body["id"] = json!(format!("c{c}-{k}"));
+            // Every third request with a (generous) time limit runs on the
+            // workers and is answered out of order; the rest on the client's thread.
+            if k % 3 == 0 && body.get("time_limit").is_none() {
+                body["time_limit"] = json!(600);
+            }
             text.push_str(&format!("{body}\n"));
         }
         out.write_all(text.as_bytes()).unwrap();
@@ -326,7 +337,7 @@ fn ten_thousand_mixed_requests_from_eight_clients_each_answered_once() {
     // What each distinct request should answer, from the command itself.
     let mut expected: HashMap<String, Value> = HashMap::new();
     let mut same: HashMap<String, Value> = HashMap::new();
-    let mut total = 0;
+    let (mut total, mut timeouts) = (0, 0);
     for (c, answers) in answers.iter().enumerate() {
         assert_eq!(
             answers.len(),
@@ -351,6 +362,10 @@ fn ten_thousand_mixed_requests_from_eight_clients_each_answered_once() {
                     assert_eq!(a["error"]["kind"], "bad_request", "{id}: {a}");
                     assert_eq!(a["error"]["field"], field, "{id}: {a}");
                 }
+                Expect::Timeout => {
+                    assert_eq!(a["error"]["kind"], "timeout", "{id}: {a}");
+                    timeouts += 1;
+                }
                 Expect::Same => {
                     assert_eq!(a["ok"], true, "{id}: {a}");
                     let first = same
@@ -362,7 +377,7 @@ fn ten_thousand_mixed_requests_from_eight_clients_each_answered_once() {
             total += 1;
         }
     }
-    assert_eq!(total, 10_000);
+    assert_eq!((total, timeouts), (10_000, 2));
     let felt = same.values().next().expect("feel_update was in the mix");
     assert_eq!(
         felt["lit"], 2,

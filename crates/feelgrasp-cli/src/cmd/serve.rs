@@ -3,7 +3,8 @@
 //!
 //! - [`protocol`]: requests and answers, errors naming the field;
 //! - [`lines`]: reading lines with a maximum length;
-//! - [`service`]: the workers, the time limits, a session per client;
+//! - [`service`]: the workers and the timer of requests with a time limit;
+//! - [`session`]: a client's reading, running and writing;
 //! - [`tcp`]: the listener, clients in parallel, the clean stop;
 //! - [`cache`]: hands, meshes and analyses loaded once, by name;
 //! - [`ops`] and [`feel_update`]: what each request does, through the
@@ -15,12 +16,14 @@ mod lines;
 mod ops;
 mod protocol;
 mod service;
+mod session;
 mod tcp;
 
 use clap::Args;
 
 use crate::exit::bad_input;
-use service::{run_session, Service, Settings};
+use service::{Service, Settings};
+use session::run_session;
 
 /// Arguments of `feelgrasp serve`.
 #[derive(Args)]
@@ -30,7 +33,8 @@ pub struct ServeArgs {
     /// printed first, as {"listening": "HOST:PORT"}.
     #[arg(long, value_name = "[HOST:]PORT")]
     pub listen: Option<String>,
-    /// Worker threads that run requests [default: the number of cores].
+    /// Worker threads that run the requests with a time limit (the others
+    /// run on their client's own thread) [default: the number of cores].
     #[arg(long)]
     pub workers: Option<usize>,
     /// Longest request line in bytes; a longer one is skipped with an error answer.

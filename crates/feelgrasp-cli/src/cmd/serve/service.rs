@@ -1,16 +1,12 @@
-//! The service's machinery: a bounded pool of workers that run requests,
-//! a timer that answers `timeout` when a request's limit passes first, and
-//! sessions — one per client (a TCP connection, or standard input and
-//! output) — that read request lines and write answer lines.
+//! The service's machinery: a bounded pool of workers that run the
+//! requests with a time limit, and a timer that answers `timeout` when a
+//! request's limit passes before its worker is done. Requests without a
+//! time limit are run by their session's own thread ([`super::session`]).
 //!
 //! Every request read gets exactly one answer: a [`Ticket`] is answered
-//! once, by whichever comes first of its worker and its deadline. A
-//! session's answers are written by a thread of its own, so a worker never
-//! waits on a slow client; a session stops reading while it has
-//! `max_pending` answers not yet written, which bounds its memory.
+//! once, by whichever comes first of its worker and its deadline.
 
 use std::collections::BinaryHeap;
-use std::io::{Read, Write};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{mpsc, Arc, Condvar, Mutex, OnceLock, Weak};
@@ -19,13 +15,13 @@ use std::time::{Duration, Instant};
 use serde_json::{Map, Value};
 
 use super::cache::Caches;
-use super::lines::{Line, LineReader};
-use super::protocol::{answer, parse_request, Failure, Kind, Op, Request};
+use super::protocol::{answer, Failure, Kind, Op, Request};
+use super::session::Session;
 
 /// How the service runs.
 #[derive(Debug, Clone)]
 pub struct Settings {
-    /// Worker threads running requests.
+    /// Worker threads running the requests with a time limit.
     pub workers: usize,
     /// Longest request line (bytes, newline excluded).
     pub max_line: usize,
@@ -99,7 +95,33 @@ impl Service {
         }
     }
 
-    fn submit(&self, session: &Arc<Session>, line: usize, request: Request) {
+    /// The time limit of `request`: its own, else the service's.
+    pub fn time_limit(&self, request: &Request) -> Option<Duration> {
+        request.time_limit.or(self.settings.time_limit)
+    }
+
+    /// Runs a request (not `shutdown`) on the calling thread; a panic
+    /// becomes a `failed` answer.
+    pub fn run(&self, op: Op, body: Map<String, Value>) -> Result<String, Failure> {
+        catch_unwind(AssertUnwindSafe(|| super::ops::handle(self, op, body))).unwrap_or_else(
+            |panic| {
+                let what = panic
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| panic.downcast_ref::<String>().cloned())
+                    .unwrap_or_default();
+                Err(Failure::of(
+                    Kind::Failed,
+                    format!("internal error while answering: {what}"),
+                ))
+            },
+        )
+    }
+
+    /// Hands a request with a time limit to the workers; its answer goes
+    /// to `session`'s writer thread.
+    pub fn submit(&self, session: &Arc<Session>, line: usize, request: Request) {
+        let limit = self.time_limit(&request);
         let ticket = Arc::new(Ticket {
             id: request.id,
             line,
@@ -107,7 +129,7 @@ impl Service {
             answered: AtomicBool::new(false),
         });
         session.add_pending();
-        if let Some(limit) = request.time_limit.or(self.settings.time_limit) {
+        if let Some(limit) = limit {
             self.timer.add(limit, &ticket);
         }
         let job = Job {
@@ -125,7 +147,7 @@ impl Service {
 
 /// A worker: runs jobs until the queue closes. A job whose answer was
 /// already given (its time limit passed while it waited) or whose client
-/// is gone is dropped unrun; a panic becomes a `failed` answer.
+/// is gone is dropped unrun.
 fn work(service: &Service, jobs: &Mutex<mpsc::Receiver<Job>>) {
     loop {
         let job = match jobs.lock() {
@@ -136,21 +158,7 @@ fn work(service: &Service, jobs: &Mutex<mpsc::Receiver<Job>>) {
         if job.ticket.is_answered() || job.ticket.session.is_dead() {
             continue;
         }
-        let outcome = catch_unwind(AssertUnwindSafe(|| {
-            super::ops::handle(service, job.op, job.body)
-        }))
-        .unwrap_or_else(|panic| {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
-            Err(Failure::of(
-                Kind::Failed,
-                format!("internal error while answering: {what}"),
-            ))
-        });
-        job.ticket.answer(outcome);
+        job.ticket.answer(service.run(job.op, job.body));
     }
 }
 
@@ -275,181 +283,4 @@ impl Timer {
             };
         }
     }
-}
-
-/// What a session's writer thread is handed.
-enum Out {
-    Line(String),
-    Close,
-}
-
-/// One client: its answer queue and how many of its answers are not yet
-/// written.
-struct Session {
-    out: Mutex<mpsc::Sender<Out>>,
-    pending: Mutex<usize>,
-    changed: Condvar,
-    dead: AtomicBool,
-}
-
-impl Session {
-    fn send(&self, line: String) {
-        if let Ok(tx) = self.out.lock() {
-            let _ = tx.send(Out::Line(line));
-        }
-    }
-
-    fn add_pending(&self) {
-        if let Ok(mut p) = self.pending.lock() {
-            *p += 1;
-        }
-    }
-
-    fn written(&self, n: usize) {
-        if let Ok(mut p) = self.pending.lock() {
-            *p = p.saturating_sub(n);
-            self.changed.notify_all();
-        }
-    }
-
-    fn is_dead(&self) -> bool {
-        self.dead.load(Ordering::SeqCst)
-    }
-
-    /// Waits while `busy(pending)` holds and the client can still be written to.
-    fn wait_while(&self, busy: impl Fn(usize) -> bool) {
-        let Ok(mut p) = self.pending.lock() else {
-            return;
-        };
-        while busy(*p) && !self.is_dead() {
-            p = match self.changed.wait_timeout(p, Duration::from_millis(200)) {
-                Ok((p, _)) => p,
-                Err(_) => return,
-            };
-        }
-    }
-
-    /// Answers at once, on the reading thread (a line that is no request).
-    fn reply(&self, id: &Value, line: usize, outcome: Result<String, Failure>) {
-        self.add_pending();
-        self.send(answer(id, line, &outcome));
-    }
-}
-
-/// Serves one client: reads request lines from `input` until it ends (or a
-/// `shutdown`), hands them to the workers, and returns once every answer is
-/// written to `output` (or `output` failed; then `on_write_failure` runs
-/// once, e.g. to close the connection so that the reading stops too).
-pub fn run_session<R, W, F>(service: &Arc<Service>, input: R, output: W, on_write_failure: F)
-where
-    R: Read,
-    W: Write + Send + 'static,
-    F: FnOnce() + Send + 'static,
-{
-    let (tx, rx) = mpsc::channel::<Out>();
-    let session = Arc::new(Session {
-        out: Mutex::new(tx),
-        pending: Mutex::new(0),
-        changed: Condvar::new(),
-        dead: AtomicBool::new(false),
-    });
-    let writer = {
-        let session = Arc::clone(&session);
-        std::thread::Builder::new()
-            .name("serve-writer".into())
-            .spawn(move || write_answers(&rx, output, &session, on_write_failure))
-    };
-    let Ok(writer) = writer else {
-        eprintln!("feelgrasp serve: cannot start a writer thread; client dropped");
-        return;
-    };
-    let max = service.settings.max_pending.max(1);
-    let mut lines = LineReader::new(input, service.settings.max_line);
-    let mut number = 0usize;
-    while !session.is_dead() {
-        session.wait_while(|p| p >= max);
-        // A read error (a connection reset) ends the client like its end.
-        let Ok(Some(line)) = lines.next_line() else {
-            break;
-        };
-        number += 1;
-        let bytes = match line {
-            Line::TooLong(n) => {
-                let message = format!(
-                    "line {number} is {n} bytes, over the maximum of {} (--max-line); skipped",
-                    service.settings.max_line
-                );
-                session.reply(
-                    &Value::Null,
-                    number,
-                    Err(Failure::of(Kind::LineTooLong, message)),
-                );
-                continue;
-            }
-            Line::Text(bytes) => bytes,
-        };
-        if bytes.iter().all(u8::is_ascii_whitespace) {
-            continue;
-        }
-        match parse_request(&bytes) {
-            Err((id, failure)) => session.reply(&id, number, Err(failure)),
-            Ok(request) if request.op == Op::Shutdown => {
-                let ack = serde_json::json!({"shutdown": true}).to_string();
-                session.reply(&request.id, number, Ok(ack));
-                service.shut_down();
-                break;
-            }
-            Ok(request) => service.submit(&session, number, request),
-        }
-    }
-    session.wait_while(|p| p > 0);
-    if let Ok(tx) = session.out.lock() {
-        let _ = tx.send(Out::Close);
-    }
-    let _ = writer.join();
-}
-
-/// The writer thread: writes answer lines, flushing when none is waiting.
-fn write_answers<W: Write, F: FnOnce()>(
-    rx: &mpsc::Receiver<Out>,
-    output: W,
-    session: &Session,
-    on_failure: F,
-) {
-    let mut out = std::io::BufWriter::with_capacity(64 * 1024, output);
-    let mut on_failure = Some(on_failure);
-    let mut closing = false;
-    while !closing {
-        let Ok(Out::Line(first)) = rx.recv() else {
-            break;
-        };
-        let mut written = 0usize;
-        let mut line = Some(first);
-        while let Some(text) = line.take() {
-            if !session.is_dead() {
-                let ok = out
-                    .write_all(text.as_bytes())
-                    .and_then(|_| out.write_all(b"\n"));
-                if ok.is_err() {
-                    session.dead.store(true, Ordering::SeqCst);
-                }
-            }
-            written += 1;
-            match rx.try_recv() {
-                Ok(Out::Line(t)) => line = Some(t),
-                Ok(Out::Close) => closing = true,
-                Err(_) => {}
-            }
-        }
-        if !session.is_dead() && out.flush().is_err() {
-            session.dead.store(true, Ordering::SeqCst);
-        }
-        if session.is_dead() {
-            if let Some(f) = on_failure.take() {
-                f();
-            }
-        }
-        session.written(written);
-    }
-    let _ = out.flush();
 }

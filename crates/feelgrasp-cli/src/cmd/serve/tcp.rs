@@ -13,7 +13,8 @@ use std::time::Duration;
 use serde_json::Value;
 
 use super::protocol::{answer, Failure, Kind};
-use super::service::{run_session, Service};
+use super::service::Service;
+use super::session::run_session;
 use crate::exit::bad_input;
 
 /// A client that takes none of its answers for this long is dropped (its
