@@ -86,7 +86,8 @@ pub fn run(args: ServeArgs) -> anyhow::Result<()> {
         cache_entries: positive(args.cache, "--cache")?,
     };
     let max_clients = positive(args.max_clients, "--max-clients")?;
-    let service = Service::start(settings);
+    let service = Service::start(settings)
+        .map_err(|e| anyhow::anyhow!("cannot start the service's threads: {e}"))?;
     match &args.listen {
         Some(listen) => tcp::serve(&service, listen, max_clients),
         None => {

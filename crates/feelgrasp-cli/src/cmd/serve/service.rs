@@ -54,13 +54,13 @@ struct Job {
 
 impl Service {
     /// Starts the workers and the timer.
-    pub fn start(settings: Settings) -> Arc<Service> {
+    pub fn start(settings: Settings) -> std::io::Result<Arc<Service>> {
         let (tx, rx) = mpsc::channel::<Job>();
         let service = Arc::new(Service {
             caches: Caches::new(settings.cache_entries),
             settings,
             jobs: Mutex::new(tx),
-            timer: Timer::start(),
+            timer: Timer::start()?,
             shutting_down: AtomicBool::new(false),
             on_shutdown: OnceLock::new(),
         });
@@ -69,10 +69,9 @@ impl Service {
             let (service, rx) = (Arc::clone(&service), Arc::clone(&rx));
             std::thread::Builder::new()
                 .name(format!("serve-worker-{k}"))
-                .spawn(move || work(&service, &rx))
-                .expect("cannot start a worker thread");
+                .spawn(move || work(&service, &rx))?;
         }
-        service
+        Ok(service)
     }
 
     /// Sets what [`Service::shut_down`] does besides raising the flag
@@ -221,7 +220,7 @@ impl Ord for Deadline {
 }
 
 impl Timer {
-    fn start() -> Arc<Timer> {
+    fn start() -> std::io::Result<Arc<Timer>> {
         let timer = Arc::new(Timer {
             queue: Mutex::new(Deadlines::default()),
             wake: Condvar::new(),
@@ -229,9 +228,8 @@ impl Timer {
         let t = Arc::clone(&timer);
         std::thread::Builder::new()
             .name("serve-timer".into())
-            .spawn(move || t.run())
-            .expect("cannot start the timer thread");
-        timer
+            .spawn(move || t.run())?;
+        Ok(timer)
     }
 
     fn add(&self, limit: Duration, ticket: &Arc<Ticket>) {
