@@ -332,7 +332,9 @@ mod tests {
         assert_eq!(f.unwrap_err().field.unwrap(), "extra");
         let f = fields::<Sample>(body(r#"{}"#));
         assert_eq!(f.unwrap_err().field.unwrap(), "readings");
-        let f = fields::<Sample>(body(r#"{"readings": [{"name": "a", "pressure": 1, "unit": "Pa"}]}"#));
+        let f = fields::<Sample>(body(
+            r#"{"readings": [{"name": "a", "pressure": 1, "unit": "Pa"}]}"#,
+        ));
         assert_eq!(f.unwrap_err().field.unwrap(), "readings[0].unit");
     }
 
