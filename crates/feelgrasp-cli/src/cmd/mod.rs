@@ -14,3 +14,4 @@ pub mod quality;
 mod quality_table;
 pub mod serve;
 mod summary;
+pub mod view;
