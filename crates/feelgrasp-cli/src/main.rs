@@ -41,6 +41,8 @@ enum Command {
     Batch(Box<cmd::batch::BatchArgs>),
     /// Join the folders of batch shards into one.
     Merge(cmd::merge::MergeArgs),
+    /// A long-running service: quality, analyze, plan, feel_update and hand_fk requests as JSON lines, on stdin/stdout or TCP.
+    Serve(cmd::serve::ServeArgs),
     /// Write a plan as one self-contained 3-D HTML page: object, hand at each grasp, contacts, taxels, funnel.
     View(cmd::view::ViewArgs),
 }
@@ -67,6 +69,7 @@ fn main() -> ExitCode {
         Command::Feel(args) => cmd::feel::run(*args),
         Command::Batch(args) => cmd::batch::run(*args),
         Command::Merge(args) => cmd::merge::run(args),
+        Command::Serve(args) => cmd::serve::run(args),
         Command::View(args) => cmd::view::run(args),
     };
     match result {

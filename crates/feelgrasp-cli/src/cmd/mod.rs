@@ -12,5 +12,6 @@ mod plan_config;
 mod plan_print;
 pub mod quality;
 mod quality_table;
+pub mod serve;
 mod summary;
 pub mod view;
