@@ -10,6 +10,7 @@ mod cmd;
 mod exit;
 mod input;
 mod output;
+mod plots;
 
 use std::process::ExitCode;
 

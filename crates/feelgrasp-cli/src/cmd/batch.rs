@@ -55,6 +55,10 @@ pub struct BatchArgs {
     /// Threads [default: every core].
     #[arg(long)]
     jobs: Option<usize>,
+    /// Write SVG figures of the batch into this folder (created if
+    /// missing): the summed funnel and histograms (docs/plots.md).
+    #[arg(long)]
+    plots: Option<PathBuf>,
 }
 
 /// Runs `feelgrasp batch`.
@@ -66,6 +70,9 @@ pub fn run(args: BatchArgs) -> anyhow::Result<()> {
     let mut cfg = config(&args.settings)?;
     // Plans are the same byte for byte from run to run.
     cfg.timings = false;
+    if let Some(dir) = &args.plots {
+        crate::plots::prepare(dir)?;
+    }
     let items = read_manifest(&args.manifest).map_err(|e| bad_input(e.to_string()))?;
     prepare_out(&args.out, args.resume)?;
     let hand = load(&args.hand)?;
@@ -112,6 +119,9 @@ pub fn run(args: BatchArgs) -> anyhow::Result<()> {
     };
     bar.finish_and_clear();
     let (planned, failed, found) = write_summaries(&args.out)?;
+    if let Some(dir) = &args.plots {
+        crate::plots::write_batch(dir, &args.out)?;
+    }
     eprintln!(
         "feelgrasp: batch: {} objects of shard {}/{}: {} planned now, {skipped} already done; {planned} planned ({found} grasps), {failed} failed; wrote {}",
         mine.len(),

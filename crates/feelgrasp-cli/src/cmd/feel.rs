@@ -79,6 +79,9 @@ pub fn run(args: FeelArgs) -> anyhow::Result<()> {
             "--felt-radius: must be a positive length in metres",
         ));
     }
+    if let Some(dir) = &args.plan.plots {
+        crate::plots::prepare(dir)?;
+    }
     let mut cfg = config(&args.plan.settings)?;
     cfg.top = 1;
     // The first plan checks the inputs and is what --out writes.
@@ -141,6 +144,10 @@ pub fn run(args: FeelArgs) -> anyhow::Result<()> {
         })?;
         write_out(dir, &mut planned, &analysis.mesh, &loaded.model)?;
         write_feel(dir, &report)?;
+    }
+    if let Some(dir) = &args.plan.plots {
+        let (steps, seed) = (&report.grasps, cfg.seed);
+        crate::plots::write_feel(dir, &planned, &analysis, steps, support.as_ref(), seed)?;
     }
     if planned.grasps.is_empty() {
         let why = planned.report.empty_because.clone().unwrap_or_default();

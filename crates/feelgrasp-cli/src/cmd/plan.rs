@@ -49,11 +49,19 @@ pub struct PlanArgs {
     /// this folder (created if missing).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Write SVG figures into this folder (created if missing): the
+    /// elimination funnel; with feel also taxel maps and the feel error
+    /// (docs/plots.md).
+    #[arg(long)]
+    pub plots: Option<PathBuf>,
 }
 
 /// Runs `feelgrasp plan`.
 pub fn run(args: PlanArgs) -> anyhow::Result<()> {
     let cfg = config(&args.settings)?;
+    if let Some(dir) = &args.plots {
+        crate::plots::prepare(dir)?;
+    }
     // The output folder is made before the work, so that a path that
     // cannot be written fails at once; a plan that then fails takes the
     // folder away again if it made it and left it empty.
@@ -116,6 +124,9 @@ pub(super) fn plan_object(
 
 fn plan_and_print(args: &PlanArgs, cfg: &PlanConfig) -> anyhow::Result<()> {
     let (mut planned, analysis, hand) = plan_object(args, cfg)?;
+    if let Some(dir) = &args.plots {
+        crate::plots::write_plan(dir, &planned)?;
+    }
     if let Some(dir) = &args.out {
         write_out(dir, &mut planned, &analysis.mesh, &hand.model).map_err(|e| {
             if crate::exit::code_for(&e) == crate::exit::BAD_INPUT {
