@@ -24,7 +24,11 @@ fn stages(report: &Value) -> Vec<(String, String, u64)> {
         .iter()
         .map(|s| {
             let name = s["name"].as_str().unwrap().to_string();
-            (name, s["unit"].as_str().unwrap().to_string(), s["output"].as_u64().unwrap())
+            (
+                name,
+                s["unit"].as_str().unwrap().to_string(),
+                s["output"].as_u64().unwrap(),
+            )
         })
         .collect()
 }
@@ -44,7 +48,10 @@ fn check_funnel(file: &Path, stages: &[(String, String, u64)]) {
     assert_proportional(&widths, &logs, 2.0, "funnel bars");
     for (name, unit, output) in stages {
         assert!(svg.has_text(name), "stage label {name}");
-        assert!(svg.has_text(&format!("{output} {unit}")), "count label of {name}");
+        assert!(
+            svg.has_text(&format!("{output} {unit}")),
+            "count label of {name}"
+        );
     }
     assert!(svg.has_text("items left after the stage (logarithmic)"));
     assert!(svg.has_text("stage"));
@@ -115,7 +122,12 @@ fn check_histogram(file: &Path, values: &[f64], label: &str) {
     let svg = read(file);
     let mut bars = svg.filled(BAR);
     let counts = bin_counts(values);
-    assert_eq!(bars.len(), counts.len(), "{}: a bar per bin", file.display());
+    assert_eq!(
+        bars.len(),
+        counts.len(),
+        "{}: a bar per bin",
+        file.display()
+    );
     bars.sort_by(|a, b| a.x.total_cmp(&b.x));
     let heights: Vec<f64> = bars.iter().map(|b| b.height).collect();
     assert_proportional(&heights, &counts, 2.0, &file.display().to_string());
@@ -150,18 +162,35 @@ fn batch_histograms_and_funnel_follow_the_batch_output() {
     assert_eq!(code, 0, "{err}");
     // The grasps' figures as the batch wrote them.
     let text = std::fs::read_to_string(out.join("grasps.jsonl")).unwrap();
-    let rows: Vec<Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let rows: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     assert!(rows.len() >= 10, "enough grasps to bin: {}", rows.len());
     let of = |key: &str| -> Vec<f64> { rows.iter().map(|r| r[key].as_f64().unwrap()).collect() };
-    check_histogram(&plots.join("score_histogram.svg"), &of("score"), "score of the grasp (the ranking's, 0 to 1)");
-    check_histogram(&plots.join("margin_histogram.svg"), &of("margin"), "goal margin (N)");
+    check_histogram(
+        &plots.join("score_histogram.svg"),
+        &of("score"),
+        "score of the grasp (the ranking's, 0 to 1)",
+    );
+    check_histogram(
+        &plots.join("margin_histogram.svg"),
+        &of("margin"),
+        "goal margin (N)",
+    );
     // Epsilon and the funnel from every object's plan.
     let mut epsilons = Vec::new();
     let mut total: Vec<(String, String, u64)> = Vec::new();
-    for line in std::fs::read_to_string(out.join("objects.jsonl")).unwrap().lines() {
+    for line in std::fs::read_to_string(out.join("objects.jsonl"))
+        .unwrap()
+        .lines()
+    {
         let r: Value = serde_json::from_str(line).unwrap();
         assert_eq!(r["status"], "planned");
-        let file = out.join("objects").join(r["id"].as_str().unwrap()).join("plan.json");
+        let file = out
+            .join("objects")
+            .join(r["id"].as_str().unwrap())
+            .join("plan.json");
         let plan: Value = serde_json::from_str(&std::fs::read_to_string(file).unwrap()).unwrap();
         for g in plan["grasps"].as_array().unwrap() {
             epsilons.extend(g["quality"]["epsilon_l1"].as_f64());
@@ -194,12 +223,22 @@ fn a_plots_path_that_is_a_file_is_bad_input() {
     let cases: Vec<Vec<&str>> = vec![
         vec!["plan", "builtin:sphere", "--plots", f],
         vec!["feel", "builtin:sphere", "--plots", f],
-        vec!["batch", manifest.to_str().unwrap(), "--out", out.to_str().unwrap(), "--plots", f],
+        vec![
+            "batch",
+            manifest.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--plots",
+            f,
+        ],
     ];
     for args in cases {
         let (code, _, err) = run(&args);
         assert_eq!(code, 2, "{args:?}: {err}");
-        assert!(err.contains("--plots") && err.contains("not a folder"), "{args:?}: {err}");
+        assert!(
+            err.contains("--plots") && err.contains("not a folder"),
+            "{args:?}: {err}"
+        );
     }
     assert!(!out.exists(), "the batch did not start");
 }

@@ -15,7 +15,15 @@ use plots_svg::{read, UNLIT};
 use serde_json::Value;
 
 fn feel(object: &str, grasps: &str, plots: &Path) -> Value {
-    let args = ["feel", object, "--grasps", grasps, "--json", "--plots", plots.to_str().unwrap()];
+    let args = [
+        "feel",
+        object,
+        "--grasps",
+        grasps,
+        "--json",
+        "--plots",
+        plots.to_str().unwrap(),
+    ];
     let (code, out, err) = run(&args);
     assert_eq!(code, 0, "{err}");
     serde_json::from_str(&out).unwrap()
@@ -31,19 +39,34 @@ fn check_taxel_map(file: &Path, taxels: &[Value]) {
     let svg = read(file);
     // The background, then one cell per taxel.
     let cells: Vec<_> = svg.rects.iter().skip(1).collect();
-    assert_eq!(cells.len(), taxels.len(), "{}: a cell per taxel", file.display());
+    assert_eq!(
+        cells.len(),
+        taxels.len(),
+        "{}: a cell per taxel",
+        file.display()
+    );
     let lit: Vec<f64> = taxels
         .iter()
         .map(|t| t["pressure"].as_f64().unwrap())
         .filter(|p| *p > 0.0)
         .collect();
     let grey = cells.iter().filter(|c| c.fill == UNLIT).count();
-    assert_eq!(grey, taxels.len() - lit.len(), "{}: grey cells", file.display());
+    assert_eq!(
+        grey,
+        taxels.len() - lit.len(),
+        "{}: grey cells",
+        file.display()
+    );
     // Each lit cell carries its pressure in kPa, as feel --json gives it.
     let mut labels: Vec<(f64, [u8; 3])> = Vec::new();
     for t in &svg.texts {
-        let Ok(kpa) = t.text.parse::<f64>() else { continue };
-        let cell = cells.iter().find(|c| c.contains(t.x, t.y)).expect("a label inside a cell");
+        let Ok(kpa) = t.text.parse::<f64>() else {
+            continue;
+        };
+        let cell = cells
+            .iter()
+            .find(|c| c.contains(t.x, t.y))
+            .expect("a label inside a cell");
         assert_ne!(cell.fill, UNLIT, "a labelled cell is lit");
         labels.push((kpa, rgb(&cell.fill)));
     }
@@ -51,12 +74,21 @@ fn check_taxel_map(file: &Path, taxels: &[Value]) {
     let mut read_out: Vec<String> = lit.iter().map(|p| format!("{:.1}", p / 1000.0)).collect();
     printed.sort();
     read_out.sort();
-    assert_eq!(printed, read_out, "{}: the pressures printed", file.display());
+    assert_eq!(
+        printed,
+        read_out,
+        "{}: the pressures printed",
+        file.display()
+    );
     // More pressure, a darker cell (no channel brighter).
     labels.sort_by(|a, b| a.0.total_cmp(&b.0));
     for w in labels.windows(2) {
         if w[1].0 > w[0].0 + 0.05 {
-            assert!((0..3).all(|i| w[1].1[i] <= w[0].1[i]), "{}: {w:?}", file.display());
+            assert!(
+                (0..3).all(|i| w[1].1[i] <= w[0].1[i]),
+                "{}: {w:?}",
+                file.display()
+            );
         }
     }
 }
@@ -87,7 +119,10 @@ fn taxel_maps_and_the_feel_error_follow_what_feel_reports() {
     // The last point is what feel reports for all its grasps.
     let (last, truth) = (points.last().unwrap(), &report["truth"]);
     assert_eq!(report["estimate"]["solid"], "superquadric");
-    assert_eq!(last["solid_chamfer_mm"], truth["superquadric"]["chamfer_mm"]);
+    assert_eq!(
+        last["solid_chamfer_mm"],
+        truth["superquadric"]["chamfer_mm"]
+    );
     assert_eq!(last["solid_iou"], truth["superquadric"]["iou"]);
     assert_eq!(last["implicit_chamfer_mm"], truth["implicit"]["chamfer_mm"]);
     assert_eq!(last["implicit_iou"], truth["implicit"]["iou"]);
@@ -99,8 +134,16 @@ fn taxel_maps_and_the_feel_error_follow_what_feel_reports() {
     let hollow = svg.circles.iter().filter(|c| c.fill == "none").count();
     assert_eq!(filled, known("solid_chamfer_mm") + known("solid_iou"));
     assert_eq!(hollow, known("implicit_chamfer_mm") + known("implicit_iou"));
-    assert!(known("solid_chamfer_mm") >= 1, "the sphere is learnt within 5 grasps");
-    for label in ["grasps made", "Chamfer distance to the truth (mm)", "IoU with the truth", "builtin:sphere"] {
+    assert!(
+        known("solid_chamfer_mm") >= 1,
+        "the sphere is learnt within 5 grasps"
+    );
+    for label in [
+        "grasps made",
+        "Chamfer distance to the truth (mm)",
+        "IoU with the truth",
+        "builtin:sphere",
+    ] {
         assert!(svg.has_text(label), "label {label}");
     }
 
@@ -109,7 +152,10 @@ fn taxel_maps_and_the_feel_error_follow_what_feel_reports() {
     let both: Value =
         serde_json::from_str(&std::fs::read_to_string(plots.join("feel_error.json")).unwrap())
             .unwrap();
-    assert_eq!(both["objects"]["builtin:sphere"], data["objects"]["builtin:sphere"]);
+    assert_eq!(
+        both["objects"]["builtin:sphere"],
+        data["objects"]["builtin:sphere"]
+    );
     assert_eq!(both["objects"]["builtin:box"].as_array().unwrap().len(), 2);
     let svg = read(&plots.join("feel_error.svg"));
     assert!(svg.has_text("builtin:sphere") && svg.has_text("builtin:box"));
@@ -124,5 +170,8 @@ fn a_feel_error_file_that_is_not_one_is_bad_input() {
     let p = plots.to_str().unwrap();
     let (code, _, err) = run(&["feel", "builtin:sphere", "--grasps", "1", "--plots", p]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("feel_error.json") && err.contains("delete it"), "{err}");
+    assert!(
+        err.contains("feel_error.json") && err.contains("delete it"),
+        "{err}"
+    );
 }

@@ -115,7 +115,12 @@ pub(super) fn gather(dir: &Path, object: &str, points: Vec<Point>) -> anyhow::Re
     let file = dir.join(DATA_FILE);
     let mut curves = match std::fs::read_to_string(&file) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Curves::default(),
-        Err(e) => return Err(bad_input(format!("--plots: cannot read {}: {e}", file.display()))),
+        Err(e) => {
+            return Err(bad_input(format!(
+                "--plots: cannot read {}: {e}",
+                file.display()
+            )))
+        }
         Ok(text) => serde_json::from_str(crate::input::strip_bom(&text)).map_err(|e| {
             bad_input(format!(
                 "--plots: {}: not a feel-error file ({e}); delete it to start afresh",
@@ -154,7 +159,13 @@ type Value = fn(&Point) -> Option<f64>;
 
 /// `feel_error.svg`: Chamfer (left) and IoU (right) against grasps.
 pub(super) fn svg(curves: &Curves) -> anyhow::Result<String> {
-    let most = curves.objects.values().map(Vec::len).max().unwrap_or(1).max(1);
+    let most = curves
+        .objects
+        .values()
+        .map(Vec::len)
+        .max()
+        .unwrap_or(1)
+        .max(1);
     let worst = curves
         .objects
         .values()
@@ -164,8 +175,18 @@ pub(super) fn svg(curves: &Curves) -> anyhow::Result<String> {
         .filter(|v| v.is_finite())
         .fold(1.0, f64::max);
     let panels: [(&str, f64, Value, Value); 2] = [
-        ("Chamfer distance to the truth (mm)", worst * 1.1, |p| p.solid_chamfer_mm, |p| p.implicit_chamfer_mm),
-        ("IoU with the truth", 1.0, |p| p.solid_iou, |p| p.implicit_iou),
+        (
+            "Chamfer distance to the truth (mm)",
+            worst * 1.1,
+            |p| p.solid_chamfer_mm,
+            |p| p.implicit_chamfer_mm,
+        ),
+        (
+            "IoU with the truth",
+            1.0,
+            |p| p.solid_iou,
+            |p| p.implicit_iou,
+        ),
     ];
     let title = format!(
         "feel error against grasps, {} object{} (filled: the solid; hollow: the implicit surface)",
@@ -194,9 +215,16 @@ pub(super) fn svg(curves: &Curves) -> anyhow::Result<String> {
                 for (value, filled) in [(solid, true), (implicit, false)] {
                     for run in runs(points, value) {
                         let width = if filled { 2 } else { 1 };
-                        chart.draw_series(LineSeries::new(run.clone(), colour.stroke_width(width)))?;
+                        chart.draw_series(LineSeries::new(
+                            run.clone(),
+                            colour.stroke_width(width),
+                        ))?;
                         chart.draw_series(run.iter().map(|&xy| {
-                            let style = if filled { colour.filled() } else { colour.stroke_width(1) };
+                            let style = if filled {
+                                colour.filled()
+                            } else {
+                                colour.stroke_width(1)
+                            };
                             Circle::new(xy, 4, style)
                         }))?;
                     }
@@ -206,7 +234,9 @@ pub(super) fn svg(curves: &Curves) -> anyhow::Result<String> {
                     chart
                         .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
                         .label(object.as_str())
-                        .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour.filled()));
+                        .legend(move |(x, y)| {
+                            Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour.filled())
+                        });
                 }
             }
             if label.starts_with("Chamfer") && !curves.objects.is_empty() {

@@ -68,8 +68,8 @@ fn stages_of_report(report: &Value) -> anyhow::Result<Vec<Stage>> {
 /// name in the order they first appear; the number of plans.
 pub(super) fn stages_of_batch(out: &Path) -> anyhow::Result<(Vec<Stage>, usize)> {
     let list = out.join("objects.jsonl");
-    let text =
-        std::fs::read_to_string(&list).with_context(|| format!("cannot read {}", list.display()))?;
+    let text = std::fs::read_to_string(&list)
+        .with_context(|| format!("cannot read {}", list.display()))?;
     let mut total: Vec<Stage> = Vec::new();
     let mut plans = 0;
     for (n, line) in text.lines().enumerate() {
@@ -132,7 +132,10 @@ pub(super) fn svg(title: &str, stages: &[Stage]) -> anyhow::Result<String> {
             let k = n - 1 - i;
             let end = (s.output as f64).max(BASE);
             let mut bar = Rectangle::new(
-                [(BASE, SegmentValue::Exact(k)), (end, SegmentValue::Exact(k + 1))],
+                [
+                    (BASE, SegmentValue::Exact(k)),
+                    (end, SegmentValue::Exact(k + 1)),
+                ],
                 BAR.filled(),
             );
             bar.set_margin(5, 5, 0, 0);
@@ -144,7 +147,10 @@ pub(super) fn svg(title: &str, stages: &[Stage]) -> anyhow::Result<String> {
             Text::new(
                 format!("{} {}", s.output, s.unit),
                 (end * 1.15, SegmentValue::CenterOf(n - 1 - i)),
-                (FONT, 13).into_font().into_text_style(root).pos(Pos::new(HPos::Left, VPos::Center)),
+                (FONT, 13)
+                    .into_font()
+                    .into_text_style(root)
+                    .pos(Pos::new(HPos::Left, VPos::Center)),
             )
         });
         chart.draw_series(labels)?;

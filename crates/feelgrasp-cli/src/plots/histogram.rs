@@ -98,7 +98,9 @@ pub(super) fn values(out: &Path, figure: Figure) -> anyhow::Result<Vec<Option<f6
 pub(super) fn bin(values: &[f64]) -> (Vec<f64>, Vec<usize>) {
     let (lo, hi) = values
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     if values.is_empty() {
         return (vec![0.0, 1.0], vec![0]);
     }
@@ -118,7 +120,12 @@ pub(super) fn bin(values: &[f64]) -> (Vec<f64>, Vec<usize>) {
 
 /// The histogram of `figure` over `values` as SVG.
 pub(super) fn svg(figure: Figure, values: &[Option<f64>]) -> anyhow::Result<String> {
-    let known: Vec<f64> = values.iter().flatten().copied().filter(|v| v.is_finite()).collect();
+    let known: Vec<f64> = values
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .collect();
     let missing = values.len() - known.len();
     let (edges, counts) = bin(&known);
     let tallest = counts.iter().copied().max().unwrap_or(0).max(1);

@@ -95,7 +95,10 @@ pub fn write_feel(
 /// `margin_histogram.svg`, `epsilon_histogram.svg` of its grasps.
 pub fn write_batch(dir: &Path, out: &Path) -> anyhow::Result<()> {
     let (stages, plans) = funnel::stages_of_batch(out)?;
-    let title = format!("{plans} plans of {}: candidates left after each stage, summed", out.display());
+    let title = format!(
+        "{plans} plans of {}: candidates left after each stage, summed",
+        out.display()
+    );
     write(dir, "funnel.svg", &funnel::svg(&title, &stages)?)?;
     for figure in histogram::FIGURES {
         let values = histogram::values(out, figure)?;

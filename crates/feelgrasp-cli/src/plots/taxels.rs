@@ -34,7 +34,11 @@ fn fill(pressure: f64, scale: f64) -> RGBColor {
     }
     let t = (pressure / scale).clamp(0.0, 1.0);
     let mix = |a: f64, b: f64| (a + (b - a) * t).round() as u8;
-    RGBColor(mix(LIGHT.0, DARK.0), mix(LIGHT.1, DARK.1), mix(LIGHT.2, DARK.2))
+    RGBColor(
+        mix(LIGHT.0, DARK.0),
+        mix(LIGHT.1, DARK.1),
+        mix(LIGHT.2, DARK.2),
+    )
 }
 
 /// A row's label: the taxel's name without its finger and column, e.g.
@@ -82,7 +86,12 @@ pub(super) fn svg(
         for (panel, &finger) in panels.iter().zip(&fingers) {
             let mine: Vec<&TaxelReading> = taxels.iter().filter(|t| t.finger == finger).collect();
             let rows = rows_of(&mine);
-            let name = mine[0].name.split('_').next().unwrap_or("finger").to_string();
+            let name = mine[0]
+                .name
+                .split('_')
+                .next()
+                .unwrap_or("finger")
+                .to_string();
             let mut chart = ChartBuilder::on(panel)
                 .caption(format!("finger {finger} ({name})"), (FONT, 15))
                 .margin(10)
@@ -119,7 +128,10 @@ pub(super) fn svg(
             chart.draw_series(mine.iter().map(|t| {
                 let (c, r) = cell(t);
                 let mut rect = Rectangle::new(
-                    [(SegmentValue::Exact(c), SegmentValue::Exact(r)), (SegmentValue::Exact(c + 1), SegmentValue::Exact(r + 1))],
+                    [
+                        (SegmentValue::Exact(c), SegmentValue::Exact(r)),
+                        (SegmentValue::Exact(c + 1), SegmentValue::Exact(r + 1)),
+                    ],
                     fill(t.pressure, scale).filled(),
                 );
                 rect.set_margin(2, 2, 2, 2);
@@ -127,7 +139,11 @@ pub(super) fn svg(
             }))?;
             chart.draw_series(mine.iter().filter(|t| t.pressure > 0.0).map(|t| {
                 let (c, r) = cell(t);
-                let ink = if t.pressure / scale > 0.55 { &WHITE } else { &BLACK };
+                let ink = if t.pressure / scale > 0.55 {
+                    &WHITE
+                } else {
+                    &BLACK
+                };
                 Text::new(
                     format!("{:.1}", t.pressure / 1000.0),
                     (SegmentValue::CenterOf(c), SegmentValue::CenterOf(r)),
@@ -155,7 +171,10 @@ mod tests {
     fn fills_run_from_grey_through_light_to_dark_red() {
         assert_eq!(fill(0.0, 10.0), UNLIT);
         let (a, b) = (fill(1.0, 10.0), fill(10.0, 10.0));
-        assert!(a.1 > b.1 && a.0 > b.0, "darker for more pressure: {a:?} {b:?}");
+        assert!(
+            a.1 > b.1 && a.0 > b.0,
+            "darker for more pressure: {a:?} {b:?}"
+        );
         assert_eq!(fill(20.0, 10.0), b, "clamped at the scale");
     }
 }

@@ -69,7 +69,12 @@ pub fn read(path: &Path) -> Svg {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let doc = roxmltree::Document::parse(&text)
         .unwrap_or_else(|e| panic!("{}: not well-formed XML: {e}", path.display()));
-    assert_eq!(doc.root_element().tag_name().name(), "svg", "{}", path.display());
+    assert_eq!(
+        doc.root_element().tag_name().name(),
+        "svg",
+        "{}",
+        path.display()
+    );
     let num = |n: &roxmltree::Node, a: &str| -> f64 {
         n.attribute(a)
             .unwrap_or_else(|| panic!("{}: <{}> without {a}", path.display(), n.tag_name().name()))
@@ -109,10 +114,11 @@ pub fn read(path: &Path) -> Svg {
 /// largest weight.
 pub fn assert_proportional(sizes: &[f64], weights: &[f64], tolerance: f64, what: &str) {
     assert_eq!(sizes.len(), weights.len(), "{what}: one bar per value");
-    let (i, _) = weights
-        .iter()
-        .enumerate()
-        .fold((0, f64::MIN), |(bi, bw), (j, &w)| if w > bw { (j, w) } else { (bi, bw) });
+    let (i, _) =
+        weights.iter().enumerate().fold(
+            (0, f64::MIN),
+            |(bi, bw), (j, &w)| if w > bw { (j, w) } else { (bi, bw) },
+        );
     assert!(weights[i] > 0.0, "{what}: nothing to compare");
     let k = sizes[i] / weights[i];
     assert!(k > 0.0, "{what}: the largest bar has no size");
