@@ -116,16 +116,37 @@ fn taxel_maps_and_the_feel_error_follow_what_feel_reports() {
         contacts += g["contacts"].as_array().unwrap().len();
         assert_eq!(p["contacts"].as_u64().unwrap() as usize, contacts);
     }
-    // The last point is what feel reports for all its grasps.
+    // The last point is what feel reports for all its grasps (to 1e-9:
+    // the comparison sums its distances in parallel, in no fixed order).
     let (last, truth) = (points.last().unwrap(), &report["truth"]);
     assert_eq!(report["estimate"]["solid"], "superquadric");
-    assert_eq!(
-        last["solid_chamfer_mm"],
-        truth["superquadric"]["chamfer_mm"]
+    let close = |a: &Value, b: &Value, what: &str| {
+        let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+        assert!(
+            (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+            "{what}: {a} against feel's {b}"
+        );
+    };
+    close(
+        &last["solid_chamfer_mm"],
+        &truth["superquadric"]["chamfer_mm"],
+        "solid Chamfer",
     );
-    assert_eq!(last["solid_iou"], truth["superquadric"]["iou"]);
-    assert_eq!(last["implicit_chamfer_mm"], truth["implicit"]["chamfer_mm"]);
-    assert_eq!(last["implicit_iou"], truth["implicit"]["iou"]);
+    close(
+        &last["solid_iou"],
+        &truth["superquadric"]["iou"],
+        "solid IoU",
+    );
+    close(
+        &last["implicit_chamfer_mm"],
+        &truth["implicit"]["chamfer_mm"],
+        "implicit Chamfer",
+    );
+    close(
+        &last["implicit_iou"],
+        &truth["implicit"]["iou"],
+        "implicit IoU",
+    );
     // Two panels, a dot per known value: filled for the solid, hollow for
     // the implicit surface.
     let svg = read(&plots.join("feel_error.svg"));
@@ -140,7 +161,7 @@ fn taxel_maps_and_the_feel_error_follow_what_feel_reports() {
     );
     for label in [
         "grasps made",
-        "Chamfer distance to the truth (mm)",
+        "Chamfer distance to the truth (mm, logarithmic)",
         "IoU with the truth",
         "builtin:sphere",
     ] {

@@ -20,7 +20,10 @@ use anyhow::Context;
 use feelgrasp::feel::learn::{compare, learn, CompareOptions, LearnOptions, SupportPlane};
 use feelgrasp::feel::ExploreStep;
 use feelgrasp::object::Analysis;
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
 
 use super::{render, FONT, WIDTH};
@@ -157,7 +160,29 @@ fn runs(points: &[Point], value: impl Fn(&Point) -> Option<f64>) -> Vec<Vec<(f64
 
 type Value = fn(&Point) -> Option<f64>;
 
-/// `feel_error.svg`: Chamfer (left) and IoU (right) against grasps.
+/// The Chamfer panel's label (its axis is logarithmic).
+const CHAMFER_LABEL: &str = "Chamfer distance to the truth (mm, logarithmic)";
+
+/// The Chamfer axis: from below the least known distance to above the
+/// largest, in mm (both positive).
+fn chamfer_range(curves: &Curves) -> (f64, f64) {
+    let known = curves
+        .objects
+        .values()
+        .flatten()
+        .flat_map(|p| [p.solid_chamfer_mm, p.implicit_chamfer_mm])
+        .flatten()
+        .filter(|v| v.is_finite() && *v > 0.0);
+    let (lo, hi) = known.fold((f64::INFINITY, 0.0_f64), |(a, b), v| (a.min(v), b.max(v)));
+    if hi > 0.0 {
+        ((lo * 0.7).max(1e-3), hi * 1.5)
+    } else {
+        (0.1, 10.0)
+    }
+}
+
+/// `feel_error.svg`: Chamfer (left, logarithmic) and IoU (right) against
+/// grasps.
 pub(super) fn svg(curves: &Curves) -> anyhow::Result<String> {
     let most = curves
         .objects
@@ -166,88 +191,97 @@ pub(super) fn svg(curves: &Curves) -> anyhow::Result<String> {
         .max()
         .unwrap_or(1)
         .max(1);
-    let worst = curves
-        .objects
-        .values()
-        .flatten()
-        .flat_map(|p| [p.solid_chamfer_mm, p.implicit_chamfer_mm])
-        .flatten()
-        .filter(|v| v.is_finite())
-        .fold(1.0, f64::max);
-    let panels: [(&str, f64, Value, Value); 2] = [
-        (
-            "Chamfer distance to the truth (mm)",
-            worst * 1.1,
-            |p| p.solid_chamfer_mm,
-            |p| p.implicit_chamfer_mm,
-        ),
-        (
-            "IoU with the truth",
-            1.0,
-            |p| p.solid_iou,
-            |p| p.implicit_iou,
-        ),
-    ];
+    let (lo, hi) = chamfer_range(curves);
     let title = format!(
         "feel error against grasps, {} object{} (filled: the solid; hollow: the implicit surface)",
         curves.objects.len(),
         if curves.objects.len() == 1 { "" } else { "s" }
     );
-    render("the feel error", (WIDTH + 300, 520), |root| {
+    let grasps = 0.5..most as f64 + 0.5;
+    render("the feel error", (WIDTH + LEGEND, 520), |root| {
         let area = root.titled(&title, (FONT, 17))?;
-        let halves = area.split_evenly((1, 2));
-        for (half, (label, top, solid, implicit)) in halves.iter().zip(panels) {
-            let mut chart = ChartBuilder::on(half)
-                .margin(12)
-                .x_label_area_size(44)
-                .y_label_area_size(56)
-                .build_cartesian_2d(0.5..most as f64 + 0.5, 0.0..top)?;
-            chart
-                .configure_mesh()
-                .x_labels(most.min(20))
-                .x_label_formatter(&|x| format!("{x:.0}"))
-                .x_desc("grasps made")
-                .y_desc(label)
-                .axis_desc_style((FONT, 14))
-                .draw()?;
-            for (i, (object, points)) in curves.objects.iter().enumerate() {
-                let colour = Palette99::pick(i).to_rgba();
-                for (value, filled) in [(solid, true), (implicit, false)] {
-                    for run in runs(points, value) {
-                        let width = if filled { 2 } else { 1 };
-                        chart.draw_series(LineSeries::new(
-                            run.clone(),
-                            colour.stroke_width(width),
-                        ))?;
-                        chart.draw_series(run.iter().map(|&xy| {
-                            let style = if filled {
-                                colour.filled()
-                            } else {
-                                colour.stroke_width(1)
-                            };
-                            Circle::new(xy, 4, style)
-                        }))?;
-                    }
-                }
-                // A legend entry per object, on the left panel only.
-                if label.starts_with("Chamfer") {
-                    chart
-                        .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-                        .label(object.as_str())
-                        .legend(move |(x, y)| {
-                            Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour.filled())
-                        });
-                }
-            }
-            if label.starts_with("Chamfer") && !curves.objects.is_empty() {
-                chart
-                    .configure_series_labels()
-                    .background_style(WHITE.mix(0.8))
-                    .border_style(BLACK)
-                    .label_font((FONT, 12))
-                    .draw()?;
+        let (panels, legend) = area.split_horizontally(WIDTH);
+        draw_legend(&legend, curves)?;
+        let halves = panels.split_evenly((1, 2));
+        let mut chamfer = ChartBuilder::on(&halves[0])
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(56)
+            .build_cartesian_2d(grasps.clone(), (lo..hi).log_scale())?;
+        chamfer
+            .configure_mesh()
+            .x_labels(most.min(20))
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| format!("{y}"))
+            .x_desc("grasps made")
+            .y_desc(CHAMFER_LABEL)
+            .axis_desc_style((FONT, 14))
+            .draw()?;
+        let solid: Value = |p| p.solid_chamfer_mm;
+        let implicit: Value = |p| p.implicit_chamfer_mm;
+        draw_curves(&mut chamfer, curves, solid, implicit, Some(lo))?;
+        let mut iou = ChartBuilder::on(&halves[1])
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(56)
+            .build_cartesian_2d(grasps, 0.0..1.0)?;
+        iou.configure_mesh()
+            .x_labels(most.min(20))
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .x_desc("grasps made")
+            .y_desc("IoU with the truth")
+            .axis_desc_style((FONT, 14))
+            .draw()?;
+        draw_curves(&mut iou, curves, |p| p.solid_iou, |p| p.implicit_iou, None)
+    })
+}
+
+/// Every object's two curves on `chart`, a colour each: the solid's
+/// (`solid`, thick, filled dots) and the implicit surface's (`implicit`,
+/// thin, hollow dots). With `floor`, values are drawn at least there (a
+/// log axis).
+fn draw_curves<Y: Ranged<ValueType = f64>>(
+    chart: &mut ChartContext<'_, SVGBackend<'_>, Cartesian2d<RangedCoordf64, Y>>,
+    curves: &Curves,
+    solid: Value,
+    implicit: Value,
+    floor: Option<f64>,
+) -> super::DrawResult {
+    for (i, points) in curves.objects.values().enumerate() {
+        let colour = Palette99::pick(i).to_rgba();
+        for (value, filled) in [(solid, true), (implicit, false)] {
+            for run in runs(points, value) {
+                let run: Vec<(f64, f64)> = run
+                    .into_iter()
+                    .map(|(x, y)| (x, floor.map_or(y, |f| y.max(f))))
+                    .collect();
+                let width = if filled { 2 } else { 1 };
+                chart.draw_series(LineSeries::new(run.clone(), colour.stroke_width(width)))?;
+                chart.draw_series(run.iter().map(|&xy| {
+                    let style = if filled {
+                        colour.filled()
+                    } else {
+                        colour.stroke_width(1)
+                    };
+                    Circle::new(xy, 4, style)
+                }))?;
             }
         }
-        Ok(())
-    })
+    }
+    Ok(())
+}
+
+/// Width of the legend right of the panels (px).
+const LEGEND: u32 = 340;
+
+/// A swatch of each object's colour and its name, one per line.
+fn draw_legend(area: &DrawingArea<SVGBackend<'_>, Shift>, curves: &Curves) -> super::DrawResult {
+    for (i, object) in curves.objects.keys().enumerate() {
+        let y = 40 + 22 * i as i32;
+        let colour = Palette99::pick(i).to_rgba();
+        area.draw(&Rectangle::new([(8, y - 6), (20, y + 6)], colour.filled()))?;
+        let style = TextStyle::from((FONT, 12).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw(&Text::new(object.as_str(), (28, y), style))?;
+    }
+    Ok(())
 }
