@@ -10,9 +10,12 @@ docs/performance.md's first batch entry, written as binary STL. The same
 manifest is planned with `--jobs 1` and with `--jobs 2` (PAMH, goal hold,
 top 5, as that entry), each into a fresh folder; the script checks that
 both runs wrote the same grasps.jsonl byte for byte, and prints a
-Markdown table. It also measures how much of the machine other processes
-used while each run lasted (from /proc/stat, less this run's own CPU
-time), so a number taken on a shared machine says so.
+Markdown table: per run the wall time, the batch's own CPU time (user +
+system), objects per hour (per core: divided by --jobs) and per CPU hour
+(from the CPU time, which other load on the machine changes little), and
+how much of the machine other processes used while it lasted (from
+/proc/stat, less this run's own CPU time), so that a number taken on a
+shared machine says so.
 
     cargo build --release -p feelgrasp-cli
     target/python-tests/bin/python bench/batch_1000.py [--count 1000] [--bin target/release/feelgrasp]
@@ -27,6 +30,7 @@ import json
 import os
 import resource
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -106,6 +110,8 @@ def main():
     if args.count < 1 or args.builtin_every < 1:
         sys.exit("--count and --builtin-every must be at least 1")
     os.makedirs(args.work, exist_ok=True)
+    # A kill (SIGTERM) still removes the temporary folder.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit("stopped"))
     folder = tempfile.mkdtemp(prefix="batch1000-", dir=args.work)
     try:
         t0 = time.monotonic()
@@ -121,13 +127,15 @@ def main():
             print(f"--jobs {jobs}: {r['wall']:.1f} s; {r['summary']}", flush=True)
         same = all(r["grasps_jsonl"] == runs[0]["grasps_jsonl"] for r in runs)
         print(f"\nobjects: {args.count}; grasps.jsonl the same in every run: {same}\n")
-        print("| run | wall time | CPU time | objects per hour | objects per hour per core | other processes (cores, mean) |")
-        print("| --- | ---: | ---: | ---: | ---: | ---: |")
+        print("| run | wall time | CPU time | objects per hour | objects per hour per core "
+              "| objects per CPU hour | other processes (cores, mean) |")
+        print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
         for r in runs:
             per_hour = 3600 * args.count / r["wall"]
             print(
                 f"| `--jobs {r['jobs']}` | {r['wall']:.0f} s | {r['cpu']:.0f} s | {per_hour:.0f} "
-                f"| {per_hour / r['jobs']:.0f} | {r['others_cores']:.2f} |"
+                f"| {per_hour / r['jobs']:.0f} | {3600 * args.count / r['cpu']:.0f} "
+                f"| {r['others_cores']:.2f} |"
             )
         if len(runs) > 1:
             print(f"\nspeed-up from --jobs {runs[0]['jobs']} to --jobs {runs[1]['jobs']}: "

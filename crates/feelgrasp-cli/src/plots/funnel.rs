@@ -123,7 +123,7 @@ pub(super) fn svg(title: &str, stages: &[Stage]) -> anyhow::Result<String> {
             .disable_y_mesh()
             .y_labels(n.max(1))
             .y_label_formatter(&stage_at)
-            .x_label_formatter(&|x| format!("{x}"))
+            .x_label_formatter(&|x| count_label(*x))
             .x_desc("items left after the stage (logarithmic)")
             .y_desc("stage")
             .axis_desc_style((FONT, 14))
@@ -156,4 +156,13 @@ pub(super) fn svg(title: &str, stages: &[Stage]) -> anyhow::Result<String> {
         chart.draw_series(labels)?;
         Ok(())
     })
+}
+
+/// An axis count: plain up to 10 000, else as a power of ten (`1e5`).
+fn count_label(x: f64) -> String {
+    if x < 1e4 {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
