@@ -154,6 +154,10 @@ def main(argv=None):
         p.error("--retries and --task-retries must not be negative")
     if not Path(args.manifest).exists():
         p.error(f"{args.manifest}: no such manifest or folder")
+    merged = Path(args.out) / "all"
+    if merged.exists() and any(merged.iterdir()):
+        p.error(f"--out {args.out}: {merged} holds a merge already; remove it or choose another --out "
+                "(the shards' folders resume)")
     local = {} if args.address else {"num_cpus": args.num_cpus}
     ray.init(address=args.address, include_dashboard=False, log_to_driver=False, **local)
     try:
