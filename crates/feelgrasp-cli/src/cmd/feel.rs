@@ -92,6 +92,8 @@ pub fn run(args: FeelArgs) -> anyhow::Result<()> {
     }
     if let Some(page) = &args.plan.html {
         super::view::check_out_file("--html", page)?;
+    if let Some(dir) = &args.plan.plots {
+        crate::plots::prepare(dir)?;
     }
     let mut cfg = config(&args.plan.settings)?;
     cfg.top = 1;
@@ -179,6 +181,9 @@ pub fn run(args: FeelArgs) -> anyhow::Result<()> {
             &loaded.model,
             Some(&readings),
         )?;
+    if let Some(dir) = &args.plan.plots {
+        let (steps, seed) = (&report.grasps, cfg.seed);
+        crate::plots::write_feel(dir, &planned, &analysis, steps, support.as_ref(), seed)?;
     }
     if planned.grasps.is_empty() {
         let why = planned.report.empty_because.clone().unwrap_or_default();

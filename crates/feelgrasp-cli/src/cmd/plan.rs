@@ -52,6 +52,11 @@ pub struct PlanArgs {
     /// Also write the plan as a 3-D HTML page (docs/view.md).
     #[arg(long)]
     pub html: Option<PathBuf>,
+    /// Write SVG figures into this folder (created if missing): the
+    /// elimination funnel; with feel also taxel maps and the feel error
+    /// (docs/plots.md).
+    #[arg(long)]
+    pub plots: Option<PathBuf>,
 }
 
 /// Runs `feelgrasp plan`.
@@ -59,6 +64,8 @@ pub fn run(args: PlanArgs) -> anyhow::Result<()> {
     let cfg = config(&args.settings)?;
     if let Some(page) = &args.html {
         super::view::check_out_file("--html", page)?;
+    if let Some(dir) = &args.plots {
+        crate::plots::prepare(dir)?;
     }
     // The output folder is made before the work, so that a path that
     // cannot be written fails at once; a plan that then fails takes the
@@ -122,6 +129,9 @@ pub(super) fn plan_object(
 
 fn plan_and_print(args: &PlanArgs, cfg: &PlanConfig) -> anyhow::Result<()> {
     let (mut planned, analysis, hand) = plan_object(args, cfg)?;
+    if let Some(dir) = &args.plots {
+        crate::plots::write_plan(dir, &planned)?;
+    }
     if let Some(dir) = &args.out {
         write_out(dir, &mut planned, &analysis.mesh, &hand.model).map_err(|e| {
             if crate::exit::code_for(&e) == crate::exit::BAD_INPUT {
