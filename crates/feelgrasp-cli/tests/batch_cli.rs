@@ -241,6 +241,9 @@ fn bad_input_exits_with_code_2_naming_the_problem() {
             "--shard",
         ),
         (vec!["batch", &ok, "--out", &out, "--shard", "x"], "--shard"),
+        // Bad settings stop the batch before any object.
+        (vec!["batch", &ok, "--out", &out, "--top", "0"], "--top"),
+        (vec!["batch", &ok, "--out", &out, "--mu", "-1"], "--mu"),
         (vec!["merge", &out, "--out", &file_out], "not a folder"),
     ];
     for (args, says) in cases {

@@ -76,6 +76,9 @@ pub fn run(args: BatchArgs) -> anyhow::Result<()> {
     let mut cfg = config(&args.settings)?;
     // Plans are the same byte for byte from run to run.
     cfg.timings = false;
+    // A bad flag is the whole batch's problem, not each object's.
+    cfg.validate()
+        .map_err(|e| super::plan::plan_error(e, &args.manifest.display().to_string(), None))?;
     if let Some(dir) = &args.plots {
         crate::plots::prepare(dir)?;
     }

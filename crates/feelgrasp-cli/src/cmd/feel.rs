@@ -92,6 +92,7 @@ pub fn run(args: FeelArgs) -> anyhow::Result<()> {
     }
     if let Some(page) = &args.plan.html {
         super::view::check_out_file("--html", page)?;
+    }
     if let Some(dir) = &args.plan.plots {
         crate::plots::prepare(dir)?;
     }
@@ -181,6 +182,7 @@ pub fn run(args: FeelArgs) -> anyhow::Result<()> {
             &loaded.model,
             Some(&readings),
         )?;
+    }
     if let Some(dir) = &args.plan.plots {
         let (steps, seed) = (&report.grasps, cfg.seed);
         crate::plots::write_feel(dir, &planned, &analysis, steps, support.as_ref(), seed)?;

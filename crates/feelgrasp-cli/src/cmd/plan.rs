@@ -64,6 +64,7 @@ pub fn run(args: PlanArgs) -> anyhow::Result<()> {
     let cfg = config(&args.settings)?;
     if let Some(page) = &args.html {
         super::view::check_out_file("--html", page)?;
+    }
     if let Some(dir) = &args.plots {
         crate::plots::prepare(dir)?;
     }
