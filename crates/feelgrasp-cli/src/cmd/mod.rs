@@ -14,4 +14,6 @@ pub mod quality;
 mod quality_table;
 pub mod serve;
 mod summary;
+#[cfg(feature = "parquet")]
+mod summary_parquet;
 pub mod view;

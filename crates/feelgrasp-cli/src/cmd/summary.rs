@@ -2,7 +2,9 @@
 //! `objects.jsonl`, one line per object (its `result.json`), and
 //! `grasps.jsonl`, one line per grasp (the object's id with the grasp's
 //! rank, score, margin, palm pose, joint angles and contacts), both in
-//! manifest order, best grasp first. They depend only on the folders, so
+//! manifest order, best grasp first (and, built with the cargo feature
+//! `parquet`, `grasps.parquet`: [`super::summary_parquet`]). They depend
+//! only on the folders, so
 //! a resumed, sharded or merged batch has the same summaries as one run
 //! straight through.
 
@@ -78,6 +80,8 @@ pub(super) fn write_summaries(out: &Path) -> anyhow::Result<(usize, usize, usize
     let results = read_results(out)?;
     let (mut objects, mut grasps) = (String::new(), String::new());
     let (mut planned, mut failed, mut found) = (0, 0, 0);
+    #[cfg(feature = "parquet")]
+    let mut rows: Vec<Value> = Vec::new();
     for r in &results {
         objects.push_str(&serde_json::to_string(r).context("objects.jsonl")?);
         objects.push('\n');
@@ -94,11 +98,15 @@ pub(super) fn write_summaries(out: &Path) -> anyhow::Result<(usize, usize, usize
                     found += 1;
                     grasps.push_str(&row.to_string());
                     grasps.push('\n');
+                    #[cfg(feature = "parquet")]
+                    rows.push(row);
                 }
             }
         }
     }
     write_atomically(&out.join("objects.jsonl"), objects.as_bytes())?;
     write_atomically(&out.join("grasps.jsonl"), grasps.as_bytes())?;
+    #[cfg(feature = "parquet")]
+    super::summary_parquet::write_grasps(&out.join("grasps.parquet"), &rows)?;
     Ok((planned, failed, found))
 }
