@@ -14,7 +14,9 @@
 //! ```no_run
 //! use feelgrasp::view::{build, html, PlanInput, SceneInput, ViewOptions};
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
-//! # let (hand, mesh): (feelgrasp::hand::HandModel, feelgrasp::object::Mesh) = todo!();
+//! // The hand and the object the plan was made with (here the built-ins).
+//! let hand = feelgrasp::hand::Pamh::builtin().model;
+//! let mesh = feelgrasp::object::builtins::builtin("vase")?;
 //! let plan = PlanInput::read("plan/".as_ref())?;
 //! let input = SceneInput { plan: &plan, mesh: &mesh, feel: None, name: None };
 //! let opts = ViewOptions::default();
