@@ -28,6 +28,9 @@ use crate::object::resting::convex_hull;
 use crate::object::Analysis;
 use crate::restraint::contact::Contact;
 
+/// Scores closer than this rank as equal (then by the search's order).
+const SCORE_RESOLUTION: f64 = 1e-9;
+
 /// The object frame in the table frame for resting pose `index`.
 fn pose_on_table(a: &Analysis, index: usize) -> Isometry3<f64> {
     let rp = &a.resting_poses[index];
@@ -331,13 +334,12 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
     // 11. Ranking.
     let mut st = StageTally::start("ranking", "grasps");
     st.take(accepted.len());
+    // Scores equal to SCORE_RESOLUTION rank by the order the search found
+    // them, so that round-off (a moved or turned mesh) cannot swap grasps
+    // that tie, such as mirror images on a symmetric object.
+    let key = |i: usize| (accepted[i].score(&weights) / SCORE_RESOLUTION).round() as i64;
     let mut order: Vec<usize> = (0..accepted.len()).collect();
-    order.sort_by(|&i, &j| {
-        accepted[j]
-            .score(&weights)
-            .total_cmp(&accepted[i].score(&weights))
-            .then(i.cmp(&j))
-    });
+    order.sort_by(|&i, &j| key(j).cmp(&key(i)).then(i.cmp(&j)));
     let mut chosen: Vec<usize> = Vec::new();
     for i in order {
         if chosen.len() >= cfg.top {

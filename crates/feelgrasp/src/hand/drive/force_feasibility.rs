@@ -21,7 +21,7 @@ use crate::hand::error::{HandError, Result};
 use crate::hand::model::HandModel;
 use crate::restraint::closure::grasp_forces::{
     solve, ConeProgram, ContactForce, ForceContact, ForceError, ForceProblem, ForceVerdict,
-    JointCoupling, Layout, MARGIN_TOL,
+    JointCoupling, Layout, SmallSocp, MARGIN_TOL,
 };
 
 /// A contact made by the hand: the contact, in the palm frame, and the
@@ -227,17 +227,17 @@ pub fn hand_grasp_forces_cases(
 /// fewer answers than `externals` then); `p.external` is ignored.
 ///
 /// The cases' programs differ only in the equilibrium's right-hand side,
-/// so one clarabel solver serves them all: it is set up (equilibration,
-/// ordering, symbolic factorisation) for the first case, and each later
-/// case only replaces `b` (`update_b`) and solves again from clarabel's
-/// own starting point, without iterative refinement of its linear solves
-/// (which took about a third of the time; clarabel still stops only when
-/// its true residuals meet its tolerances). Each case is the program
-/// [`hand_grasp_forces`] solves, judged in the same way (statuses other
-/// than `Solved` are unknown; feasible forces are confirmed from first
-/// principles). Not bit for bit: the margins agree with fresh solves to
-/// the solver's tolerance (3e-8 relative at most in
-/// tests/grasp_forces_cases.rs, 1e-11 on the sphere's plan).
+/// so their solvers are set up once: the small dense solver
+/// ([`SmallSocp`]: equalities eliminated, the null space and the reduced
+/// matrix built for the first case), and clarabel, when the small solver
+/// gives no answer, set up (equilibration, ordering, symbolic
+/// factorisation) the first time and for later cases only given the new
+/// `b` (`update_b`), without iterative refinement (clarabel still stops
+/// only when its true residuals meet its tolerances). Each case is the
+/// program [`hand_grasp_forces`] solves, judged in the same way (no answer
+/// is unknown; feasible forces are confirmed from first principles). The
+/// margins agree with clarabel's to its tolerance (1e-9 on the sphere's
+/// plan; tests in `restraint::closure::small_socp`).
 pub fn hand_grasp_forces_each(
     p: &HandForceProblem,
     externals: &[Vector6<f64>],
@@ -263,7 +263,7 @@ pub fn hand_grasp_forces_each(
         torque_margin: f64::NAN,
         critical_joint: 0,
     };
-    let mut solver: Option<(DefaultSolver<f64>, Vec<f64>)> = None;
+    let mut solvers: Option<CaseSolvers> = None;
     let mut out = Vec::with_capacity(externals.len());
     for (k, w) in externals.iter().enumerate() {
         if !w.iter().all(|v| v.is_finite()) {
@@ -276,31 +276,21 @@ pub fn hand_grasp_forces_each(
             out.push(answer(ForceVerdict::Infeasible));
             break;
         };
-        let x = match &mut solver {
+        let cases = match &mut solvers {
+            Some(cases) => {
+                // The equilibrium's six rows come first (`push_case`).
+                cases.b[..6].copy_from_slice(rhs.as_slice());
+                cases
+            }
             None => {
                 let mut prog = ConeProgram::new(nf + 1);
                 layout.push_case(&mut prog, &object, &rhs, 0, nf);
                 let mut q = vec![0.0; nf + 1];
                 q[nf] = -1.0;
-                let Some(mut fresh) = new_solver(&prog, &q) else {
-                    out.push(answer(ForceVerdict::Unknown));
-                    break;
-                };
-                let x = solved(&mut fresh);
-                let b = prog.rows.iter().map(|r| r.1).collect();
-                solver = Some((fresh, b));
-                x
-            }
-            Some((reused, b)) => {
-                // The equilibrium's six rows come first (`push_case`).
-                b[..6].copy_from_slice(rhs.as_slice());
-                if reused.update_b(&*b).is_err() {
-                    out.push(answer(ForceVerdict::Unknown));
-                    break;
-                }
-                solved(reused)
+                solvers.insert(CaseSolvers::new(prog, q))
             }
         };
+        let x = cases.solve();
         let verdict = match x {
             None => answer(ForceVerdict::Unknown),
             Some(x) if x[nf] < -MARGIN_TOL => answer(ForceVerdict::Infeasible),
@@ -329,6 +319,52 @@ pub fn hand_grasp_forces_each(
         }
     }
     Ok(out)
+}
+
+/// The solvers of [`hand_grasp_forces_each`]'s load cases: the small
+/// dense solver ([`SmallSocp`], set up once), and clarabel, set up the
+/// first time the small solver gives no answer and kept for later cases.
+struct CaseSolvers {
+    prog: ConeProgram,
+    q: Vec<f64>,
+    /// The right-hand side of the current case.
+    b: Vec<f64>,
+    small: Option<SmallSocp>,
+    clarabel: Option<DefaultSolver<f64>>,
+    /// Clarabel could not be set up: every case it would answer is unknown.
+    clarabel_failed: bool,
+}
+
+impl CaseSolvers {
+    fn new(prog: ConeProgram, q: Vec<f64>) -> Self {
+        let b = prog.rows.iter().map(|r| r.1).collect();
+        let small = SmallSocp::new(&prog, &q);
+        CaseSolvers {
+            prog,
+            q,
+            b,
+            small,
+            clarabel: None,
+            clarabel_failed: false,
+        }
+    }
+
+    /// The current case's minimiser, `None` when unknown.
+    fn solve(&mut self) -> Option<Vec<f64>> {
+        if let Some(x) = self.small.as_ref().and_then(|s| s.solve(&self.b)) {
+            return Some(x);
+        }
+        if self.clarabel_failed {
+            return None;
+        }
+        if self.clarabel.is_none() {
+            self.clarabel = new_solver(&self.prog, &self.q);
+            self.clarabel_failed = self.clarabel.is_none();
+        }
+        let solver = self.clarabel.as_mut()?;
+        solver.update_b(&self.b).ok()?;
+        solved(solver)
+    }
 }
 
 /// A clarabel solver for `min q . x` over `prog`, kept to solve again with

@@ -30,6 +30,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 pub(crate) use super::lp::{ConeProgram, MARGIN_TOL};
+pub(crate) use super::small_socp::SmallSocp;
 use crate::restraint::cone::tangent_basis;
 use crate::restraint::contact::{Contact, ContactModel};
 
@@ -518,7 +519,9 @@ pub(crate) fn solve(
     layout.push_case(&mut prog, p, &rhs, 0, margin);
     let mut q = vec![0.0; nf + 1];
     q[margin] = -1.0;
-    let Some(x) = prog.minimize(&q).x else {
+    let b: Vec<f64> = prog.rows.iter().map(|r| r.1).collect();
+    let small = SmallSocp::new(&prog, &q).and_then(|s| s.solve(&b));
+    let Some(x) = small.or_else(|| prog.minimize(&q).x) else {
         return Ok(empty(ForceVerdict::Unknown));
     };
     if x[margin] < -MARGIN_TOL {

@@ -20,6 +20,7 @@ pub use crate::restraint::cone as friction;
 pub mod grasp_forces;
 mod lp;
 pub mod reciprocal;
+mod small_socp;
 mod spanning;
 pub mod three_contact;
 pub mod twist_cone;
