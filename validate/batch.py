@@ -28,6 +28,7 @@ sys.path.insert(0, str(HERE))
 import simulate  # noqa: E402
 
 GOALS = ("feel", "hold")
+BUILTINS = ("vase", "torus", "mug", "bottle", "box", "sphere")
 PLAN_TIMEOUT = 600
 
 
@@ -194,7 +195,7 @@ def main(argv=None) -> int:
                          "grasp passes its goal in simulation (the CI check)")
     args = ap.parse_args(argv)
     if args.builtins:
-        args.objects += [f"builtin:{n}" for n in ("vase", "torus", "mug", "bottle", "box", "sphere")]
+        args.objects += [f"builtin:{n}" for n in BUILTINS]
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         print(f"batch: --out {out}: exists and is not a folder", file=sys.stderr)

@@ -7,7 +7,9 @@
 //! mesh. With `--out DIR` it writes the plan (as `plan --out` does),
 //! `feel.json` (every execution with its 63 readings, the estimate and the
 //! comparison), `contacts.ply` (the contacts the lit taxels imply, with
-//! their normals, object frame) and the reconstruction, `implicit.obj`,
+//! their normals, object frame), `executed.json` (the grasps as executed,
+//! in the plan's schema, for `feelgrasp export mjcf` and the validation's
+//! MuJoCo check; `feel::executed`) and the reconstruction, `implicit.obj`,
 //! `superquadric.obj` and, when one was fitted, `ring.obj`.
 
 use std::fmt::Write as _;
@@ -20,7 +22,7 @@ use feelgrasp::feel::learn::{
     SupportPlane,
 };
 use feelgrasp::feel::{
-    explore, ExecuteOptions, ExploreOptions, ExploreStep, FingerOutcome, Strategy,
+    executed_plan, explore, ExecuteOptions, ExploreOptions, ExploreStep, FingerOutcome, Strategy,
 };
 use feelgrasp::object::Mesh;
 use feelgrasp::plan::Gripper;
@@ -172,6 +174,12 @@ pub fn run(args: FeelArgs) -> anyhow::Result<()> {
         })?;
         write_out(dir, &mut planned, &analysis.mesh, &loaded.model)?;
         write_feel(dir, &report)?;
+        // After plan.json, whose file names (object.obj, the URDF) it shares.
+        let executed = executed_plan(&planned, gripper.model(), &report.grasps, &opts.execute)
+            .context("the executed grasps")?;
+        let mut json = serde_json::to_string_pretty(&executed).context("executed.json")?;
+        json.push('\n');
+        write_atomically(&dir.join("executed.json"), json.as_bytes())?;
     }
     if let Some(page) = &args.plan.html {
         let readings = serde_json::to_string(&report).context("feel readings")?;
@@ -204,6 +212,7 @@ fn outcome(o: FingerOutcome) -> &'static str {
         FingerOutcome::Squeezing => "squeezing",
         FingerOutcome::NoContact => "no contact",
         FingerOutcome::OffTaxels => "touching off its taxels",
+        FingerOutcome::UnfeltTouch => "squeezing, touching unfelt",
     }
 }
 

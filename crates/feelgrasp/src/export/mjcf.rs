@@ -3,7 +3,9 @@
 //! joint, its mass and inertia from its mesh at the plan's mass, its convex
 //! pieces as collision geoms ([`super::decompose`]) and its mesh as a
 //! visual; the hand from the model the planner used
-//! ([`super::mjcf_hand`]), its palm a mocap body at the planned pose; and
+//! ([`super::mjcf_hand`]), its palm a mocap body at the planned pose (with
+//! the taxels' skin as plates when the plan's contacts were made with it,
+//! `hand.taxel_skin`: the executed grasps of `feelgrasp feel`); and
 //! four keyframes:
 //!
 //! - `preshape`: the hand open (the plan's preshape), servos holding it;
@@ -277,6 +279,7 @@ pub fn mjcf_scenes(
                 timestep: opts.timestep,
                 joints: &q,
                 allowed: &plan.hand.allowed_contacts,
+                skin: plan.hand.taxel_skin,
             },
         )?;
         if !hand_files_done {

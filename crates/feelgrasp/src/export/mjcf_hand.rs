@@ -77,6 +77,40 @@ pub struct HandXmlOptions<'a> {
     pub joints: &'a [f64],
     /// Link pairs allowed to touch (names).
     pub allowed: &'a [(String, String)],
+    /// Whether the taxels' skin is geometry: a plate per taxel, its outer
+    /// face the taxel ([`skin_geoms`]).
+    pub skin: bool,
+}
+
+/// Thickness of a skin plate (m): it reaches into the digit under the
+/// middle column; only its outer face, the taxel, matters.
+pub const SKIN_PLATE: f64 = 0.002;
+
+/// The skin over `link`'s taxels as box geoms, one per taxel: its outer
+/// face the taxel's square (centre, normal and sides of
+/// [`crate::hand::model::Taxel`], in the frame the taxel readings use,
+/// [`crate::feel::taxels::taxel_frame`]), [`SKIN_PLATE`] thick, massless.
+/// The PAMH's planar arrays stand off its round digits at their sides, so
+/// a grasp executed against the skin ([`crate::feel::execute`]) touches
+/// the object with these plates before the digit itself.
+pub fn skin_geoms(hand: &HandModel, link: usize) -> String {
+    let mut s = String::new();
+    for t in hand.taxels.iter().filter(|t| t.link == link) {
+        let frame = crate::feel::taxels::taxel_frame(t);
+        let rot = nalgebra::UnitQuaternion::from_matrix(&frame);
+        let centre = t.position - t.normal.into_inner() * (0.5 * SKIN_PLATE);
+        let half = Vector3::new(0.5 * t.size[0], 0.5 * t.size[1], 0.5 * SKIN_PLATE);
+        let _ = write!(
+            s,
+            "<geom name=\"{}\" type=\"box\" pos=\"{}\" quat=\"{}\" size=\"{}\" density=\"0\" \
+             rgba=\"0.2 0.5 0.9 1\"/>",
+            attr(&format!("{}_skin", t.name)),
+            vec3(&centre),
+            quat(&rot),
+            vec3(&half)
+        );
+    }
+    s
 }
 
 fn inertial_xml(i: &Inertial) -> String {
@@ -255,7 +289,8 @@ pub fn hand_xml(hand: &HandModel, o: &HandXmlOptions) -> Result<HandXml> {
             range: (j.lower, j.upper),
         });
     }
-    write_children(hand, 0, 3, &inertials, &drive, &mut out, &mut text)?;
+    let skin = o.skin;
+    write_children(hand, 0, 3, &inertials, &drive, skin, &mut out, &mut text)?;
     let _ = writeln!(text, "    </body>");
     out.body = text;
     // The pairs the planner's clearance check skips: each link and its
@@ -308,13 +343,15 @@ pub fn hand_xml(hand: &HandModel, o: &HandXmlOptions) -> Result<HandXml> {
 }
 
 /// Writes the bodies of the links hanging from `link`; `drive` is each
-/// joint's `(armature, damping)`.
+/// joint's `(armature, damping)`; with `skin`, the taxels' plates.
+#[allow(clippy::too_many_arguments)]
 fn write_children(
     hand: &HandModel,
     link: usize,
     depth: usize,
     inertials: &[Inertial],
     drive: &[(f64, f64)],
+    skin: bool,
     out: &mut HandXml,
     text: &mut String,
 ) -> Result<()> {
@@ -355,11 +392,14 @@ fn write_children(
                 num(damping)
             );
         }
-        let geoms = link_geoms(hand, j.child, out)?;
+        let mut geoms = link_geoms(hand, j.child, out)?;
+        if skin {
+            geoms.push_str(&skin_geoms(hand, j.child));
+        }
         if !geoms.is_empty() {
             let _ = writeln!(text, "{pad}  {geoms}");
         }
-        write_children(hand, j.child, depth + 1, inertials, drive, out, text)?;
+        write_children(hand, j.child, depth + 1, inertials, drive, skin, out, text)?;
         let _ = writeln!(text, "{pad}</body>");
     }
     Ok(())

@@ -78,6 +78,11 @@ pub struct HandEntry {
     /// Link pairs allowed to touch.
     #[serde(default)]
     pub allowed_contacts: Vec<(String, String)>,
+    /// Whether the contacts were made with the taxels' skin (the executed
+    /// grasps of `feelgrasp feel`, `executed.json`): the scene then carries
+    /// the skin as geometry. Planned grasps touch with the links' solids.
+    #[serde(default)]
+    pub taxel_skin: bool,
 }
 
 /// The settings a scene needs.

@@ -73,6 +73,12 @@ pub enum FingerOutcome {
     /// skin was pressed `max_depth` deep or the path ended: it touches
     /// where no taxel is, or only at a taxel's edge.
     OffTaxels,
+    /// Its taxels read the target force, but one of its links touches the
+    /// object where none of that link's taxels reads (a digit's round side
+    /// or end, where the planar arrays do not reach): the force there is
+    /// not felt, so the servo's torque is not the felt forces' (a rigid
+    /// digit would be stopped there, or push the object).
+    UnfeltTouch,
 }
 
 /// One finger's closing.
@@ -341,13 +347,29 @@ impl Runner<'_> {
             None => (lo, FingerOutcome::OffTaxels),
         };
         let q = self.joints(at, f, stop);
+        let o = self.opts;
+        let read = read_finger_taxels(self.hand, &q, &self.palm, self.object, &o.skin, o.seed, f)?;
+        let touching = self.depth(&q, f)?.1;
+        // Every touching link must be felt by a lit taxel of its own.
+        let felt = |link: &String| {
+            self.hand
+                .taxels
+                .iter()
+                .filter(|t| t.finger == f)
+                .zip(&read)
+                .any(|(t, r)| r.force > 0.0 && &self.hand.links[t.link].name == link)
+        };
+        let outcome = match outcome {
+            FingerOutcome::Squeezing if !touching.iter().all(felt) => FingerOutcome::UnfeltTouch,
+            other => other,
+        };
         Ok(FingerRun {
             finger: name,
             outcome,
             path: stop,
             touched_at: Some(touch),
-            force: self.force(&q, f)?,
-            touching: self.depth(&q, f)?.1,
+            force: read.iter().map(|t| t.force).sum(),
+            touching,
         })
     }
 }

@@ -18,6 +18,8 @@
 //! the planner's feasibility stages and the simulated contact, never the
 //! choice of where to feel next.
 
+use std::collections::BTreeMap;
+
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -28,7 +30,7 @@ use crate::goal::Goal;
 use crate::object::queries::MeshQuery;
 use crate::object::Analysis;
 use crate::plan::config::FeltRegion;
-use crate::plan::schema::PlannedGrasp;
+use crate::plan::schema::{PlannedGrasp, Pose};
 use crate::plan::{plan, Gripper, PlanConfig, PlanError};
 
 /// How the next grasp is chosen (see the module's docs).
@@ -72,6 +74,20 @@ impl Default for ExploreOptions {
     }
 }
 
+/// Where a grasp of an exploration started: the planned grasp it carried
+/// out (what [`super::executed`] needs to write it in the plan's schema).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlannedStart {
+    /// Its rank in that step's plan.
+    pub rank: usize,
+    /// The palm in the object frame.
+    pub palm_pose: Pose,
+    /// Joint angles before closing (rad), by joint name.
+    pub preshape: BTreeMap<String, f64>,
+    /// The planned joint angles (rad), by joint name.
+    pub joint_angles: BTreeMap<String, f64>,
+}
+
 /// One grasp of an exploration.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ExploreStep {
@@ -79,6 +95,8 @@ pub struct ExploreStep {
     pub step: usize,
     /// The felt regions the planner was given.
     pub felt_regions: usize,
+    /// The planned grasp carried out, when the planner found one.
+    pub planned: Option<PlannedStart>,
     /// The executed grasp, when the planner found one.
     pub execution: Option<Execution>,
     /// Why there is none.
@@ -145,6 +163,7 @@ pub fn explore(
             steps.push(ExploreStep {
                 step,
                 felt_regions: c.felt.len(),
+                planned: None,
                 execution: None,
                 reason: planned.report.empty_because.clone(),
                 contacts: Vec::new(),
@@ -181,6 +200,12 @@ pub fn explore(
         steps.push(ExploreStep {
             step,
             felt_regions: c.felt.len(),
+            planned: Some(PlannedStart {
+                rank: g.rank,
+                palm_pose: g.palm_pose,
+                preshape: g.preshape.clone(),
+                joint_angles: g.joint_angles.clone(),
+            }),
             execution: Some(e),
             reason: None,
             contacts,

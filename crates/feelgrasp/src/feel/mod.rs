@@ -12,18 +12,22 @@
 //! - [`equilibrium`]: whether the contacts a grasp made leave the object
 //!   where it rests (the `feel` goal's test on them);
 //! - [`explore`]: repeated grasps, each next one where nothing was felt yet;
+//! - [`executed`]: the executed grasps in the plan's schema, for the
+//!   validation's MuJoCo check;
 //! - [`learn`]: what the contacts say about the object (centre, axes,
 //!   extents, class, hole, a surface), and how that compares with the truth.
 
 pub mod equilibrium;
 pub mod execute;
+pub mod executed;
 pub mod explore;
 pub mod learn;
 pub mod taxels;
 
 pub use equilibrium::{equilibrium, Equilibrium};
 pub use execute::{execute, ExecuteOptions, Execution, FingerOutcome, FingerRun};
-pub use explore::{explore, ExploreOptions, ExploreStep, Strategy};
+pub use executed::{executed_plan, ExecutedError, ExecutedGrasp, ExecutedPlan};
+pub use explore::{explore, ExploreOptions, ExploreStep, PlannedStart, Strategy};
 pub use taxels::{
     finger_force_and_clearance, read_finger_taxels, read_taxels, SkinModel, TaxelReading,
 };

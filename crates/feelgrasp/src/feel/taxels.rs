@@ -96,6 +96,15 @@ pub struct TaxelReading {
     pub normal_object: Option<[f64; 3]>,
 }
 
+/// The taxel's frame in its link's (columns): along its first side, along
+/// its second, its outward normal. The skin's samples and the scene's skin
+/// plates (`feelgrasp export mjcf` of executed grasps) share it.
+pub fn taxel_frame(t: &crate::hand::model::Taxel) -> nalgebra::Matrix3<f64> {
+    let n = t.normal.into_inner();
+    let a = along(&n);
+    nalgebra::Matrix3::from_columns(&[a, n.cross(&a), n])
+}
+
 /// A unit tangent along the taxel's digit: the link's `x` axis, or its `z`
 /// axis where the normal is `x` (the fingertip), projected on the taxel.
 fn along(normal: &Vector3<f64>) -> Vector3<f64> {
