@@ -95,16 +95,26 @@ impl Default for LearnOptions {
     }
 }
 
-/// Whether the object has a hole, and why. A hole is called when the
-/// implicit surface has genus 1 or more, or when at least `hole_contacts`
-/// contacts **face away from the centre**: the estimated centre lies more
+/// Whether the object has a hole, and why. The evidence is the contacts
+/// that **face away from the centre**: the estimated centre lies more
 /// than `hole_margin` outside the contact's tangent plane, `(c - p).n <
 /// -margin` with `n` the inward normal. On a convex object every contact
 /// has the centre on its inner side; a contact on the inside of a ring (the
 /// torus's inner rim, the inside of a mug's handle) has it outside, and so
 /// does one on the inner wall of a cavity (a cup): the test finds "a hole
 /// or a hollow at the centre", which is what a hand feeling a ring or a mug
-/// can tell apart from a solid.
+/// can tell apart from a solid. A hole is called when at least
+/// `hole_contacts` contacts face away and either
+/// - a ring fits them ([`ring::implausible`] says it is one: its circle
+///   within what was felt, contacts on its inner side from across it), or
+/// - they agree, every two normals within 60 deg: one concave side felt,
+///   the inside of a handle or a cavity's wall;
+///
+/// or when the implicit surface has genus 1 or more and at least one
+/// contact faces away. Contacts facing away from each other with no ring
+/// to explain them (two sides of a bottle's neck under its lip), or a genus
+/// the contacts do not back (the implicit surface closing a handle between
+/// sparse contacts on a convex vase), call no hole.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HoleEstimate {
     /// The verdict.
@@ -113,6 +123,10 @@ pub struct HoleEstimate {
     pub genus: Option<i64>,
     /// Contacts facing away from the centre.
     pub facing_away: usize,
+    /// Whether those contacts agree (every two normals within 60 deg).
+    pub facing_away_agree: bool,
+    /// Why the ring fitted to them was refused, when it was.
+    pub ring_refused: Option<String>,
 }
 
 /// What touch says about the object, object frame, metres.
@@ -354,8 +368,21 @@ pub fn learn(
         .zip(&normals)
         .filter(|(p, n)| (c - *p).dot(n) < -opts.hole_margin)
         .count();
+    let away: Vec<&Vector3<f64>> = points
+        .iter()
+        .zip(&normals)
+        .filter(|(p, n)| (c - *p).dot(n) < -opts.hole_margin)
+        .map(|(_, n)| n)
+        .collect();
+    let agree = away.iter().enumerate().all(|(i, m)| {
+        away[i + 1..]
+            .iter()
+            .all(|n| m.dot(n) >= 60f64.to_radians().cos())
+    });
+    let enough = facing_away >= opts.hole_contacts.max(1);
+    let mut ring_refused = None;
     // Not convex about the centre: a ring may fit better.
-    let ring = if facing_away >= opts.hole_contacts.max(1) {
+    let ring = if enough {
         let w = (
             opts.superquadric.normal_weight,
             opts.superquadric.support_weight,
@@ -370,6 +397,15 @@ pub fn learn(
         )
         .ok()
         .filter(|r| r.rms_distance < fit.rms_distance)
+        .filter(
+            |r| match ring::implausible(&r.shape, &points, opts.hole_contacts) {
+                Some(why) => {
+                    ring_refused = Some(why);
+                    false
+                }
+                None => true,
+            },
+        )
     } else {
         None
     };
@@ -400,9 +436,12 @@ pub fn learn(
     };
     let genus = implicit.as_ref().and_then(|i| i.genus);
     let hole = HoleEstimate {
-        found: genus.is_some_and(|g| g >= 1) || facing_away >= opts.hole_contacts.max(1),
+        found: (enough && (ring.is_some() || agree))
+            || (genus.is_some_and(|g| g >= 1) && facing_away >= 1),
         genus,
         facing_away,
+        facing_away_agree: facing_away > 0 && agree,
+        ring_refused,
     };
     let f = figures;
     Ok(ShapeEstimate {

@@ -254,3 +254,54 @@ pub fn fit(
         shape,
     })
 }
+
+/// Why a fitted ring is not evidence of a hole, or `None` when it is: its
+/// tube's centre circle must fit inside what was felt (`2 R` at most the
+/// contacts' largest distance apart: a ring far larger than the object, as
+/// two contacts facing away from each other on a bottle's neck can give,
+/// is a straight stretch of tube, not a ring), and at least `inner`
+/// contacts must lie on its inner side (nearer the axis than `R`) from
+/// distinct directions about the axis (two of them at least 90 deg apart
+/// in azimuth: a hole is felt from across it).
+pub fn implausible(ring: &Ring, points: &[Vector3<f64>], inner: usize) -> Option<String> {
+    let mut spread: f64 = 0.0;
+    for (i, p) in points.iter().enumerate() {
+        for q in &points[i + 1..] {
+            spread = spread.max((p - q).norm());
+        }
+    }
+    if 2.0 * ring.major > spread {
+        return Some(format!(
+            "its circle ({:.0} mm across) is wider than the contacts ({:.0} mm apart at most)",
+            2e3 * ring.major,
+            1e3 * spread
+        ));
+    }
+    let frame = ring.frame();
+    let (u, v) = (frame.column(0), frame.column(1));
+    let c = Vector3::from(ring.centre);
+    let a = Vector3::from(ring.axis);
+    let azimuths: Vec<f64> = points
+        .iter()
+        .map(|p| p - c)
+        .filter(|d| (d - a * d.dot(&a)).norm() < ring.major)
+        .map(|d| d.dot(&v).atan2(d.dot(&u)))
+        .collect();
+    let apart = |x: f64, y: f64| {
+        let d = (x - y).abs() % std::f64::consts::TAU;
+        d.min(std::f64::consts::TAU - d)
+    };
+    let across = azimuths.iter().enumerate().any(|(i, x)| {
+        azimuths[i + 1..]
+            .iter()
+            .any(|y| apart(*x, *y) >= std::f64::consts::FRAC_PI_2)
+    });
+    if azimuths.len() < inner.max(2) || !across {
+        return Some(format!(
+            "{} contact(s) on its inner side, not {} from directions 90 deg apart",
+            azimuths.len(),
+            inner.max(2)
+        ));
+    }
+    None
+}
