@@ -96,6 +96,9 @@ pub struct FingerRun {
     pub force: f64,
     /// Its links touching the object at the end.
     pub touching: Vec<String>,
+    /// Those of them with no lit taxel of their own
+    /// ([`FingerOutcome::UnfeltTouch`]).
+    pub unfelt: Vec<String>,
 }
 
 /// An executed grasp.
@@ -278,6 +281,7 @@ impl Runner<'_> {
                 touched_at: None,
                 force: 0.0,
                 touching: Vec::new(),
+                unfelt: Vec::new(),
             });
         };
         for _ in 0..40 {
@@ -359,8 +363,9 @@ impl Runner<'_> {
                 .zip(&read)
                 .any(|(t, r)| r.force > 0.0 && &self.hand.links[t.link].name == link)
         };
+        let unfelt: Vec<String> = touching.iter().filter(|l| !felt(l)).cloned().collect();
         let outcome = match outcome {
-            FingerOutcome::Squeezing if !touching.iter().all(felt) => FingerOutcome::UnfeltTouch,
+            FingerOutcome::Squeezing if !unfelt.is_empty() => FingerOutcome::UnfeltTouch,
             other => other,
         };
         Ok(FingerRun {
@@ -370,6 +375,7 @@ impl Runner<'_> {
             touched_at: Some(touch),
             force: read.iter().map(|t| t.force).sum(),
             touching,
+            unfelt,
         })
     }
 }

@@ -230,6 +230,10 @@ pub struct ExecutedPlan {
     pub left_out: Vec<LeftOut>,
 }
 
+/// Per (finger, link) of the lit taxels: the summed force, the
+/// force-weighted sums of points and normals (the force vector), the taxels.
+type Group = (f64, Vector3<f64>, Vector3<f64>, Vec<String>);
+
 fn arr(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
@@ -296,22 +300,9 @@ pub fn executed_grasp(
                 })
             }
             FingerOutcome::UnfeltTouch => {
-                let lit: Vec<&str> = hand
-                    .taxels
-                    .iter()
-                    .zip(&e.taxels)
-                    .filter(|(_, r)| r.force > 0.0)
-                    .map(|(t, _)| hand.links[t.link].name.as_str())
-                    .collect();
-                let links: Vec<&str> = f
-                    .touching
-                    .iter()
-                    .map(String::as_str)
-                    .filter(|l| !lit.contains(l))
-                    .collect();
                 return Err(ExecutedError::UnfeltTouch {
                     finger: f.finger.clone(),
-                    links: links.join(", "),
+                    links: f.unfelt.join(", "),
                 });
             }
         }
@@ -337,9 +328,7 @@ pub fn executed_grasp(
     }
     let poses = hand.link_poses(q)?;
     let mut tau = vec![0.0; hand.dof()];
-    // Per (finger, link): weight, weighted point and normal, force, taxels.
-    let mut groups: BTreeMap<(usize, usize), (f64, Vector3<f64>, Vector3<f64>, Vec<String>)> =
-        BTreeMap::new();
+    let mut groups: BTreeMap<(usize, usize), Group> = BTreeMap::new();
     let mut digit_of = BTreeMap::new();
     for (t, r) in hand.taxels.iter().zip(&e.taxels) {
         let (Some(p), Some(po), Some(no)) = (r.point, r.point_object, r.normal_object) else {
