@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import subprocess
 import sys
 import time
 from collections import Counter
@@ -56,8 +57,8 @@ def feel_object(binary: str, obj: str, name: str, grasps: int, out: Path,
     try:
         p = batch.run([binary, "feel", obj, "--hand", hand, "--grasps", str(grasps),
                        "--no-timings", "--out", str(felt)], TIMEOUT)
-    except Exception as e:  # a timeout
-        record["status"] = f"feel failed: {e}"
+    except subprocess.TimeoutExpired:
+        record["status"] = "feel timed out"
         return record
     record["feel_seconds"] = time.time() - t
     if p.returncode != 0:
