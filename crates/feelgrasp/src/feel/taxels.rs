@@ -15,7 +15,7 @@
 //! taxel's outward normal `n` (DESIGN conventions: contact normals point
 //! into the object).
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::{Isometry3, Point3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -97,24 +97,9 @@ pub struct TaxelReading {
 }
 
 /// The taxel's frame in its link's (columns): along its first side, along
-/// its second, its outward normal. The skin's samples and the scene's skin
-/// plates (`feelgrasp export mjcf` of executed grasps) share it.
+/// its second, its outward normal ([`crate::hand::model::Taxel::frame`]).
 pub fn taxel_frame(t: &crate::hand::model::Taxel) -> nalgebra::Matrix3<f64> {
-    let n = t.normal.into_inner();
-    let a = along(&n);
-    nalgebra::Matrix3::from_columns(&[a, n.cross(&a), n])
-}
-
-/// A unit tangent along the taxel's digit: the link's `x` axis, or its `z`
-/// axis where the normal is `x` (the fingertip), projected on the taxel.
-fn along(normal: &Vector3<f64>) -> Vector3<f64> {
-    for axis in [Vector3::x(), Vector3::z()] {
-        let t = axis - normal * normal.dot(&axis);
-        if t.norm() > 0.5 {
-            return t.normalize();
-        }
-    }
-    normal.cross(&Vector3::y()).normalize()
+    t.frame()
 }
 
 /// A standard normal draw (Box-Muller), so that the readings need only the
@@ -235,9 +220,9 @@ fn read_some(
             continue;
         }
         let link = links[t.link];
+        let frame = t.frame();
         let local_n = t.normal.into_inner();
-        let local_a = along(&local_n);
-        let local_b = local_n.cross(&local_a);
+        let (local_a, local_b) = (frame.column(0).into_owned(), frame.column(1).into_owned());
         let centre = link * Point3::from(t.position);
         let normal = link.rotation * local_n;
         // Depths over the taxel's area, in the object frame. The signed

@@ -3,7 +3,7 @@
 //! actuators. Frames follow DESIGN.md: the root link is the palm frame, `z`
 //! along the palm normal toward the object, SI units.
 
-use nalgebra::{Isometry3, Unit, Vector3};
+use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::drive::actuator::Actuator;
@@ -233,6 +233,27 @@ pub struct Taxel {
     pub normal: Unit<Vector3<f64>>,
     /// Side lengths (m) along the digit and across it.
     pub size: [f64; 2],
+}
+
+impl Taxel {
+    /// The taxel's frame in its link's (columns): along its first side
+    /// (`size[0]`), along its second, its outward normal. The first side
+    /// runs along the digit: the link's `x` axis projected on the taxel,
+    /// or its `z` axis where the normal is `x` (the fingertip). The skin's
+    /// samples, the scene's skin plates, the 3-D view and the planner's
+    /// test of what a taxel can feel share it.
+    pub fn frame(&self) -> Matrix3<f64> {
+        let n = self.normal.into_inner();
+        let mut a = n.cross(&Vector3::y()).normalize();
+        for axis in [Vector3::x(), Vector3::z()] {
+            let t = axis - n * n.dot(&axis);
+            if t.norm() > 0.5 {
+                a = t.normalize();
+                break;
+            }
+        }
+        Matrix3::from_columns(&[a, n.cross(&a), n])
+    }
 }
 
 /// A contact surface: a rectangular pad on a digit (or a fingertip cap),

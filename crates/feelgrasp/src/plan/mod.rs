@@ -16,7 +16,8 @@
 //! 6. `palm pose` — solved for the PAMH ([`palm_pamh`]), by an optimiser
 //!    from several starts for any other hand ([`palm_fit`]);
 //! 7. `workspace` (eqs. 5-7, voxels) and `collision space` (eqs. 8-9);
-//! 8. `inverse kinematics` — every digit's surface on its contact;
+//! 8. `inverse kinematics` — every digit's surface on its contact (for
+//!    `feel`, where some taxel can feel it: [`felt`]);
 //! 9. `clearance` — the posed hand against the object's mesh, the table
 //!    and itself;
 //! 10. `forces` — the grasp-force program through the cam and lead-screw
@@ -46,6 +47,7 @@ pub mod candidates;
 pub mod closing;
 pub mod config;
 pub mod error;
+pub mod felt;
 mod fit_starts;
 pub mod grasp_check;
 pub mod palm_fit;

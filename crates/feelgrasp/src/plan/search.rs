@@ -13,6 +13,7 @@ use super::candidates::{in_region, Candidate};
 use super::closing::{ClosingHand, Placement};
 use super::config::PlanConfig;
 use super::error::Result;
+use super::felt::{has_taxels, link_can_feel};
 use super::fit_starts::kabsch;
 use super::grasp_check::{
     clearance_fault, collision_space_pairs, in_workspace, load_cases, ForceOutcome, ForceSetting,
@@ -26,6 +27,7 @@ use super::restraint_stage::{plan_restraint_test, RestraintVerdict};
 use super::touch::{joint_term, Configuration};
 use super::tuples::Tuple;
 use super::Gripper;
+use crate::goal::Goal;
 use crate::hand::clearance::HandClearance;
 use crate::hand::model::HandModel;
 use crate::hand::workspace::Workspace;
@@ -675,6 +677,25 @@ fn pose_chunk(
             },
             _ => Vec::new(),
         };
+        // For the PAMH's `feel`, every touch must be felt (plan::felt). Any
+        // other hand's taxels may cover little of its links (the
+        // Barrett-like hand's only the distal pads): not applied there.
+        let sensed = matches!(ctx.gripper, Gripper::Pamh(_)) && ctx.cfg.goal == Goal::Feel;
+        let found = if sensed {
+            let touched = !found.is_empty();
+            let mut felt = Vec::with_capacity(found.len());
+            for (cf, made) in found {
+                if felt_everywhere(ctx.gripper.model(), &cf, ctx.query)? {
+                    felt.push((cf, made));
+                }
+            }
+            if touched && felt.is_empty() {
+                why = "a contact lies where no taxel would feel it".into();
+            }
+            felt
+        } else {
+            found
+        };
         if found.is_empty() {
             n[IK].reasons.add(&why);
         } else {
@@ -685,6 +706,18 @@ fn pose_chunk(
     n[IK].seconds += ik_start.elapsed().as_secs_f64();
     n[IK].configurations += configs.len();
     Ok(configs)
+}
+
+/// Whether every touching link of `cf` that carries taxels can feel the
+/// object ([`link_can_feel`]: a taxel of its body within a millimetre of
+/// the mesh). A link with no taxel on its body is not judged: the hand
+/// can feel nothing there whatever the grasp (the Barrett-like hand's
+/// proximal links).
+fn felt_everywhere(hand: &HandModel, cf: &Configuration, object: &MeshQuery) -> Result<bool> {
+    let links = hand.link_poses(&cf.joints)?;
+    Ok(cf.touches.iter().all(|t| {
+        !has_taxels(hand, t.link) || link_can_feel(hand, &links, &cf.palm, object, t.link)
+    }))
 }
 
 /// Normal tolerance of the optimiser's touches (rad): a round link's side

@@ -142,18 +142,6 @@ fn arr(v: Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-/// A unit tangent along the taxel's digit: the link's `x` axis projected on
-/// the taxel, or its `z` axis where the normal is `x` (the fingertip).
-fn along(normal: &Vector3<f64>) -> Vector3<f64> {
-    for axis in [Vector3::x(), Vector3::z()] {
-        let t = axis - normal * normal.dot(&axis);
-        if t.norm() > 0.5 {
-            return t.normalize();
-        }
-    }
-    normal.cross(&Vector3::y()).normalize()
-}
-
 /// The links and taxels of `hand` at joints `q` with its palm at `palm`
 /// (table frame); taxel pressures from `pressures` by name.
 fn posed(
@@ -173,7 +161,7 @@ fn posed(
                 name: t.name.clone(),
                 position: arr((pose * Point3::from(t.position)).coords),
                 normal: arr(pose.rotation * n),
-                along: arr(pose.rotation * along(&n)),
+                along: arr(pose.rotation * t.frame().column(0).into_owned()),
                 size: t.size,
                 pressure: pressures.map(|p| p.get(t.name.as_str()).copied().unwrap_or(0.0)),
             }
