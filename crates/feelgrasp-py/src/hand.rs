@@ -8,10 +8,8 @@
 use std::path::Path;
 
 use feelgrasp::hand::urdf_in::{from_urdf_file, side_from_file};
-use feelgrasp::hand::{builtin, HandError, HandModel, Pamh, PamhParams, TaxelPose, Workspace};
-use nalgebra::Vector3;
+use feelgrasp::hand::{builtin, report, HandError, HandModel, Pamh, PamhParams, Workspace};
 use pyo3::prelude::*;
-use serde_json::{json, Value};
 
 use crate::args::floats;
 use crate::convert::value_to_py;
@@ -119,40 +117,6 @@ impl Hand {
     }
 }
 
-pub fn v3(v: &Vector3<f64>) -> Value {
-    json!([v.x, v.y, v.z])
-}
-
-fn joints_json(m: &HandModel) -> Value {
-    Value::Array(
-        m.free_joints()
-            .map(|j| json!({"name": j.name, "lower": j.lower, "upper": j.upper}))
-            .collect(),
-    )
-}
-
-fn taxels_json(m: &HandModel, poses: Option<&[TaxelPose]>) -> Value {
-    Value::Array(
-        m.taxels
-            .iter()
-            .enumerate()
-            .map(|(k, t)| {
-                let (p, n) = match poses {
-                    Some(ps) => (ps[k].position, ps[k].normal),
-                    None => (t.position, t.normal.into_inner()),
-                };
-                let mut o = json!({"name": t.name, "finger": t.finger, "digit": t.digit, "row": t.row,
-                                   "col": t.col, "position": v3(&p), "normal": v3(&n)});
-                if poses.is_none() {
-                    o["link"] = json!(m.links[t.link].name);
-                    o["size"] = json!(t.size);
-                }
-                o
-            })
-            .collect(),
-    )
-}
-
 #[pymethods]
 impl Hand {
     /// The paper's Pennsylvania Articulated Mechanical Hand, with the
@@ -197,7 +161,7 @@ impl Hand {
     /// The independent joints in model order: `{"name", "lower", "upper"}`.
     #[getter]
     fn joints<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        value_to_py(py, &joints_json(&self.model))
+        value_to_py(py, &report::joints_json(&self.model))
     }
 
     /// Mesh files of a URDF hand that were not found or are not STL.
@@ -223,29 +187,7 @@ impl Hand {
         let ws = py
             .detach(|| Workspace::compute(m, resolution))
             .map_err(|e| hand_error("resolution", e))?;
-        let fingers: Vec<Value> = m
-            .fingers
-            .iter()
-            .enumerate()
-            .map(|(i, f)| {
-                json!({"name": f.name, "digits": f.digits.iter().map(|&d| m.links[d].name.clone()).collect::<Vec<_>>(),
-                       "tip_link": m.links[f.tip_link].name, "workspace_volume": ws.fingers[i].volume(),
-                       "digit_volumes": ws.digits[i].iter().map(|s| s.volume()).collect::<Vec<_>>()})
-            })
-            .collect();
-        let value = json!({
-            "name": m.name,
-            "dof": m.dof(),
-            "joints": joints_json(m),
-            "fingers": fingers,
-            "taxels": taxels_json(m, None),
-            "unresolved_meshes": self.unresolved,
-            "pads": m.pads.iter().map(|p| json!({"name": p.name, "finger": p.finger, "digit": p.digit,
-                "link": m.links[p.link].name, "center": v3(&p.center), "normal": v3(&p.normal),
-                "along": v3(&p.along), "half_size": p.half_size})).collect::<Vec<_>>(),
-            "workspace": {"resolution": resolution, "whole_volume": ws.whole.volume(),
-                          "collision_space_volume": ws.collision.volume(), "palm_volume": ws.palm.volume()},
-        });
+        let value = report::info_json(m, &ws, resolution, &self.unresolved);
         value_to_py(py, &value)
     }
 
@@ -264,20 +206,7 @@ impl Hand {
         let taxels = m
             .taxels_from_links(&poses)
             .map_err(|e| hand_error("q", e))?;
-        let links: Vec<Value> = m
-            .links
-            .iter()
-            .zip(&poses)
-            .map(|(l, p)| {
-                let r = p.rotation.into_inner().coords;
-                json!({"name": l.name, "position": v3(&p.translation.vector),
-                       "quaternion": [r.x, r.y, r.z, r.w]})
-            })
-            .collect();
-        value_to_py(
-            py,
-            &json!({"links": links, "taxels": taxels_json(m, Some(&taxels))}),
-        )
+        value_to_py(py, &report::fk_json(m, &poses, &taxels))
     }
 
     /// Joint angles that put a fingertip (or a taxel) at `target`, or with

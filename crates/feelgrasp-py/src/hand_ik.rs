@@ -1,20 +1,18 @@
 //! `Hand.ik`: joint angles that put a fingertip or a taxel at a target,
 //! or that touch a contact with the finger's surface (the fingertip cap
 //! or a pad point). The same requests and answers as `feelgrasp hand ik
-//! --json` (glue ported from the CLI, whose code is not in the library).
+//! --json`: the arguments are checked here, the answers built by
+//! `feelgrasp::hand::ik_report`, which the CLI calls too.
 
-use feelgrasp::hand::ik_pamh::DigitPoint;
-use feelgrasp::hand::{
-    DlsOptions, IkAnswer, IkRequest, IkSolution, PointTarget, SurfaceAnswer, SurfaceRequest,
-    SurfaceSolution, SurfaceSpot,
-};
+use feelgrasp::hand::ik_report::{self, PickError, PointIk};
+use feelgrasp::hand::{SurfaceRequest, SurfaceSpot};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
-use serde_json::{json, Value};
+use serde_json::Value;
 
 use crate::args::{floats, vec3};
 use crate::errors::bad;
-use crate::hand::{hand_error, v3, Hand};
+use crate::hand::{hand_error, Hand};
 
 /// Where a pad touches: a point `(u, v)` of its face, or anywhere on it.
 pub enum PadPoint {
@@ -124,136 +122,36 @@ pub fn ik(h: &Hand, a: &Request) -> PyResult<Value> {
         return surface_ik(h, a, contact);
     }
     let finger = a.finger;
-    let target = a.target.unwrap_or_default();
-    let (tol, ntol) = (a.tolerance, a.normal_tolerance);
-    let lib = |e| hand_error("ik", e);
-    let mut rest = vec![0.0f64; m.dof()];
-    m.clamp(&mut rest);
     let taxel = match &a.taxel {
-        Some(name) => {
-            let t = m
-                .taxels
-                .iter()
-                .find(|t| &t.name == name)
-                .ok_or_else(|| bad(format!("taxel: no taxel {name}")))?;
-            if t.finger != finger {
-                return Err(bad(format!(
-                    "taxel: {name} is on finger {}, not {finger}",
-                    t.finger
-                )));
-            }
-            Some(t.clone())
-        }
+        Some(name) => Some(ik_report::taxel_on(m, finger, name).map_err(|e| match e {
+            PickError::OnFinger(f) => bad(format!("taxel: {name} is on finger {f}, not {finger}")),
+            _ => bad(format!("taxel: no taxel {name}")),
+        })?),
         None => None,
     };
-    let point_name = taxel
-        .as_ref()
-        .map(|t| t.name.clone())
-        .unwrap_or_else(|| "tip".into());
-    let mut value = if let Some(p) = &h.pamh {
-        let point = match &taxel {
-            None => DigitPoint::Tip,
-            Some(t) => {
-                // The taxel in its digit's link frame (the fingertip array sits on `f{i}_tip`).
-                let digit_link = m.fingers[finger].digits[t.digit.clamp(1, 3) - 1];
-                let poses = m.link_poses(&rest).map_err(lib)?;
-                let rel = poses[digit_link].inverse() * poses[t.link];
-                DigitPoint::OnDigit {
-                    digit: t.digit,
-                    local: (rel * nalgebra::Point3::from(t.position)).coords,
-                    normal: rel.rotation * t.normal.into_inner(),
-                }
-            }
-        };
-        let req = IkRequest {
-            finger,
-            point,
-            target,
-            normal: a.normal.map(|n| (n, ntol)),
-            tolerance: tol,
-        };
-        let sol = |s: &IkSolution| {
-            json!({"joints": s.joints, "psi_branch": s.branch.psi_branch, "elbow": s.branch.elbow,
-                   "position_error": s.position_error, "normal_error": s.normal_error})
-        };
-        match p.ik(&req, &rest).map_err(lib)? {
-            IkAnswer::Reached(s) => json!({"method": "analytic", "finger": finger, "reached": true,
-                                           "solutions": s.iter().map(sol).collect::<Vec<_>>()}),
-            IkAnswer::NormalNotMet {
-                best_angle,
-                solutions,
-            } => json!({"method": "analytic", "finger": finger,
-                "reached": false, "reason": "normal", "best_normal_error": best_angle,
-                "solutions": solutions.iter().map(sol).collect::<Vec<_>>()}),
-            IkAnswer::Unreachable {
-                distance,
-                closest,
-                joints,
-            } => json!({"method": "analytic", "finger": finger, "reached": false,
-                "reason": "unreachable", "distance": distance, "closest": v3(&closest), "joints": joints}),
-        }
-    } else {
-        let f = &m.fingers[finger];
-        let (link, local, own) = match &taxel {
-            Some(t) => (t.link, t.position, t.normal.into_inner()),
-            None => (f.tip_link, f.tip_point, f.tip_normal.into_inner()),
-        };
-        let t = PointTarget {
-            link,
-            local,
-            target,
-            normal: a.normal.map(|n| (own, n)),
-        };
-        let opts = DlsOptions {
-            tolerance: tol,
-            normal_tolerance: ntol,
-            ..DlsOptions::default()
-        };
-        let s = m.ik_dls_restarts(&t, 16, &opts).map_err(lib)?;
-        if s.converged {
-            json!({"method": "dls", "finger": finger, "reached": true,
-                   "solutions": [{"joints": s.joints, "position_error": s.residual,
-                                  "normal_error": s.normal_error, "iterations": s.iterations}]})
-        } else {
-            json!({"method": "dls", "finger": finger, "reached": false, "reason": "not converged",
-                   "distance": s.residual, "closest": v3(&s.position), "joints": s.joints,
-                   "normal_error": s.normal_error, "iterations": s.iterations})
-        }
+    let req = PointIk {
+        finger,
+        taxel,
+        target: a.target.unwrap_or_default(),
+        normal: a.normal,
+        tolerance: a.tolerance,
+        normal_tolerance: a.normal_tolerance,
     };
-    value["point"] = json!(point_name);
-    value["tolerance"] = json!(tol);
-    if a.normal.is_some() {
-        value["normal_tolerance"] = json!(ntol);
-    }
-    Ok(value)
+    ik_report::point_answer(m, h.pamh.as_ref(), &req).map_err(|e| hand_error("ik", e))
 }
 
 /// The pad that `pad_name` (or by default the finger's last digit) names.
 fn pad_index(h: &Hand, a: &Request) -> PyResult<usize> {
-    let m = &h.model;
     let finger = a.finger;
-    let pad = match &a.pad_name {
-        Some(name) => m
-            .pads
-            .iter()
-            .position(|p| &p.name == name)
-            .ok_or_else(|| bad(format!("pad_name: no pad {name}")))?,
-        None => {
-            let last = m.fingers[finger].digits.last().copied();
-            m.pads
-                .iter()
-                .position(|p| p.finger == finger && Some(p.link) == last)
-                .or_else(|| m.pads.iter().position(|p| p.finger == finger))
-                .ok_or_else(|| bad(format!("finger {finger}: has no pads")))?
-        }
-    };
-    if m.pads[pad].finger != finger {
-        return Err(bad(format!(
-            "pad_name: {} is on finger {}, not {finger}",
-            m.pads[pad].name, m.pads[pad].finger
-        )));
-    }
-    Ok(pad)
+    let name = a.pad_name.as_deref();
+    ik_report::pad_on(&h.model, finger, name).map_err(|e| match e {
+        PickError::NoSuchName => bad(format!("pad_name: no pad {}", name.unwrap_or_default())),
+        PickError::NoPads => bad(format!("finger {finger}: has no pads")),
+        PickError::OnFinger(f) => bad(format!(
+            "pad_name: {} is on finger {f}, not {finger}",
+            name.unwrap_or_default()
+        )),
+    })
 }
 
 /// Touches `contact` (inward normal `a.normal`) with the finger's surface.
@@ -285,62 +183,17 @@ fn surface_ik(h: &Hand, a: &Request, contact: Vector3<f64>) -> PyResult<Value> {
         tolerance: a.tolerance,
         normal_tolerance: a.normal_tolerance,
     };
-    let mut rest = vec![0.0f64; m.dof()];
-    m.clamp(&mut rest);
-    let anywhere = matches!(a.pad, Some(PadPoint::Any));
-    let (method, answer) = match (&h.pamh, spot) {
-        (Some(p), SurfaceSpot::Pad { pad, .. }) if anywhere => {
-            ("analytic", p.ik_pad_face(&req, pad, &rest).map_err(lib)?)
-        }
-        (None, _) if anywhere => {
-            return Err(bad(
-                "pad: \"any\" needs the PAMH's closed form; give a pad point (u, v)",
-            ))
-        }
-        (Some(p), _) => ("analytic", p.ik_surface(&req, &rest).map_err(lib)?),
-        (None, _) => (
-            "dls",
-            m.ik_surface_dls(&req, 16, &DlsOptions::default())
-                .map_err(lib)?,
-        ),
+    let Some((method, answer)) = ik_report::solve_surface(m, h.pamh.as_ref(), &req).map_err(lib)?
+    else {
+        return Err(bad(
+            "pad: \"any\" needs the PAMH's closed form; give a pad point (u, v)",
+        ));
     };
-    let sol = |s: &SurfaceSolution| {
-        let mut v = json!({"joints": s.joints, "position_error": s.position_error,
-                           "normal_error": s.normal_error,
-                           "surface_point": {"link": m.links[s.point.link].name,
-                                             "local": v3(&s.point.local),
-                                             "normal": v3(&s.point.normal)}});
-        if let Some(uv) = s.uv {
-            v["uv"] = json!(uv);
-        }
-        if let Some(b) = &s.branch {
-            v["psi_branch"] = json!(b.psi_branch);
-            v["elbow"] = json!(b.elbow);
-        }
-        v
-    };
-    let mut value = match &answer {
-        SurfaceAnswer::Reached(s) => json!({"reached": true,
-            "solutions": s.iter().map(sol).collect::<Vec<_>>()}),
-        SurfaceAnswer::NormalNotMet {
-            best_angle,
-            solutions,
-        } => json!({"reached": false, "reason": "normal", "best_normal_error": best_angle,
-            "solutions": solutions.iter().map(sol).collect::<Vec<_>>()}),
-        SurfaceAnswer::NoPadPoint => json!({"reached": false, "reason": "no pad point"}),
-        SurfaceAnswer::Unreachable {
-            distance,
-            closest,
-            joints,
-        } => json!({"reached": false, "reason": "unreachable", "distance": distance,
-            "closest": v3(closest), "joints": joints}),
-    };
-    value["method"] = json!(method);
-    value["finger"] = json!(finger);
-    value["point"] = json!(point_name);
-    value["contact"] = v3(&contact);
-    value["normal"] = v3(&normal.normalize());
-    value["tolerance"] = json!(a.tolerance);
-    value["normal_tolerance"] = json!(a.normal_tolerance);
-    Ok(value)
+    Ok(ik_report::surface_answer(
+        m,
+        method,
+        &answer,
+        &req,
+        &point_name,
+    ))
 }

@@ -8,8 +8,8 @@ use anyhow::Context;
 use clap::{Args, Subcommand};
 use feelgrasp::hand::urdf_out::{link_meshes, to_side_file, write_urdf, UrdfOptions};
 use feelgrasp::hand::voxel::write_ply;
-use feelgrasp::hand::{HandModel, Workspace};
-use serde_json::{json, Value};
+use feelgrasp::hand::{report, HandModel, Workspace};
+use serde_json::json;
 
 use crate::exit::bad_input;
 use crate::output::write_atomically;
@@ -17,7 +17,7 @@ use crate::output::write_atomically;
 // The shared readers live in `hand_input`; their old paths here stay.
 #[allow(unused_imports)]
 pub(super) use super::hand_input::{
-    joint_vector, lib, load, parse_length, parse_list, parse_vec3, print, v3, HandChoice, Loaded,
+    joint_vector, lib, load, parse_length, parse_list, parse_vec3, print, HandChoice, Loaded,
 };
 
 /// Arguments of `feelgrasp hand`.
@@ -162,64 +162,12 @@ pub fn run(args: HandArgs) -> anyhow::Result<()> {
     }
 }
 
-pub(super) fn joints_json(m: &HandModel) -> Value {
-    Value::Array(
-        m.free_joints()
-            .map(|j| json!({"name": j.name, "lower": j.lower, "upper": j.upper}))
-            .collect(),
-    )
-}
-
-pub(super) fn taxels_json(m: &HandModel, poses: Option<&[feelgrasp::hand::TaxelPose]>) -> Value {
-    Value::Array(
-        m.taxels
-            .iter()
-            .enumerate()
-            .map(|(k, t)| {
-                let (p, n) = match poses {
-                    Some(ps) => (ps[k].position, ps[k].normal),
-                    None => (t.position, t.normal.into_inner()),
-                };
-                let mut o = json!({"name": t.name, "finger": t.finger, "digit": t.digit, "row": t.row, "col": t.col,
-                                   "position": v3(&p), "normal": v3(&n)});
-                if poses.is_none() {
-                    o["link"] = json!(m.links[t.link].name);
-                    o["size"] = json!(t.size);
-                }
-                o
-            })
-            .collect(),
-    )
-}
-
 fn info(c: &HandChoice, resolution: &str) -> anyhow::Result<()> {
     let res = parse_length(resolution)?;
     let h = load(c)?;
     let m = &h.model;
     let ws = Workspace::compute(m, res).map_err(lib)?;
-    let fingers: Vec<Value> = m
-        .fingers
-        .iter()
-        .enumerate()
-        .map(|(i, f)| {
-            json!({"name": f.name, "digits": f.digits.iter().map(|&d| m.links[d].name.clone()).collect::<Vec<_>>(),
-                   "tip_link": m.links[f.tip_link].name, "workspace_volume": ws.fingers[i].volume(),
-                   "digit_volumes": ws.digits[i].iter().map(|s| s.volume()).collect::<Vec<_>>()})
-        })
-        .collect();
-    let value = json!({
-        "name": m.name,
-        "dof": m.dof(),
-        "joints": joints_json(m),
-        "fingers": fingers,
-        "taxels": taxels_json(m, None),
-        "unresolved_meshes": h.unresolved,
-        "pads": m.pads.iter().map(|p| json!({"name": p.name, "finger": p.finger, "digit": p.digit,
-            "link": m.links[p.link].name, "center": v3(&p.center), "normal": v3(&p.normal),
-            "along": v3(&p.along), "half_size": p.half_size})).collect::<Vec<_>>(),
-        "workspace": {"resolution": res, "whole_volume": ws.whole.volume(), "collision_space_volume": ws.collision.volume(),
-                      "palm_volume": ws.palm.volume()},
-    });
+    let value = report::info_json(m, &ws, res, &h.unresolved);
     let mut t = String::new();
     let _ = writeln!(
         t,
@@ -260,16 +208,7 @@ fn fk(c: &HandChoice, joints: Option<&str>) -> anyhow::Result<()> {
     let q = joint_vector(m, joints)?;
     let poses = m.link_poses(&q).map_err(lib)?;
     let taxels = m.taxels_from_links(&poses).map_err(lib)?;
-    let links: Vec<Value> = m
-        .links
-        .iter()
-        .zip(&poses)
-        .map(|(l, p)| {
-            let r = p.rotation.into_inner().coords;
-            json!({"name": l.name, "position": v3(&p.translation.vector), "quaternion": [r.x, r.y, r.z, r.w]})
-        })
-        .collect();
-    let value = json!({"links": links, "taxels": taxels_json(m, Some(&taxels))});
+    let value = report::fk_json(m, &poses, &taxels);
     let mut t = String::new();
     let _ = writeln!(t, "link frames (palm frame, m):");
     for (l, p) in m.links.iter().zip(&poses) {

@@ -6,16 +6,13 @@
 
 use std::fmt::Write as _;
 
-use feelgrasp::hand::ik_pamh::DigitPoint;
-use feelgrasp::hand::{
-    DlsOptions, IkAnswer, IkRequest, IkSolution, PointTarget, SurfaceAnswer, SurfaceRequest,
-    SurfaceSolution, SurfaceSpot,
-};
+use feelgrasp::hand::ik_report::{self, PickError, PointIk};
+use feelgrasp::hand::{SurfaceRequest, SurfaceSpot};
 use serde_json::{json, Value};
 
 use crate::exit::bad_input;
 
-use super::hand_input::{lib, load, parse_length, parse_vec3, print, v3, HandChoice};
+use super::hand_input::{lib, load, parse_length, parse_vec3, print, HandChoice};
 
 /// What `hand ik` was asked.
 pub(super) struct IkArgs<'a> {
@@ -58,104 +55,24 @@ pub(super) fn ik(c: &HandChoice, a: &IkArgs) -> anyhow::Result<()> {
             m.fingers.len()
         )));
     }
-    let mut rest = vec![0.0f64; m.dof()];
-    m.clamp(&mut rest);
     let taxel = match a.taxel {
-        Some(name) => {
-            let t = m
-                .taxels
-                .iter()
-                .find(|t| t.name == name)
-                .ok_or_else(|| bad_input(format!("no taxel {name}")))?;
-            if t.finger != finger {
-                return Err(bad_input(format!(
-                    "taxel {name} is on finger {}, not {finger}",
-                    t.finger
-                )));
+        Some(name) => Some(ik_report::taxel_on(m, finger, name).map_err(|e| match e {
+            PickError::OnFinger(f) => {
+                bad_input(format!("taxel {name} is on finger {f}, not {finger}"))
             }
-            Some(t.clone())
-        }
+            _ => bad_input(format!("no taxel {name}")),
+        })?),
         None => None,
     };
-    let point_name = taxel
-        .as_ref()
-        .map(|t| t.name.clone())
-        .unwrap_or_else(|| "tip".into());
-    let mut value = if let Some(p) = &h.pamh {
-        let point = match &taxel {
-            None => DigitPoint::Tip,
-            Some(t) => {
-                // The taxel in its digit's link frame (the fingertip array sits on `f{i}_tip`).
-                let digit_link = m.fingers[finger].digits[t.digit.clamp(1, 3) - 1];
-                let poses = m.link_poses(&rest).map_err(lib)?;
-                let rel = poses[digit_link].inverse() * poses[t.link];
-                DigitPoint::OnDigit {
-                    digit: t.digit,
-                    local: (rel * nalgebra::Point3::from(t.position)).coords,
-                    normal: rel.rotation * t.normal.into_inner(),
-                }
-            }
-        };
-        let req = IkRequest {
-            finger,
-            point,
-            target,
-            normal: normal.map(|n| (n, ntol)),
-            tolerance: tol,
-        };
-        let sol = |s: &IkSolution| {
-            json!({"joints": s.joints, "psi_branch": s.branch.psi_branch, "elbow": s.branch.elbow,
-                   "position_error": s.position_error, "normal_error": s.normal_error})
-        };
-        match p.ik(&req, &rest).map_err(lib)? {
-            IkAnswer::Reached(s) => json!({"method": "analytic", "finger": finger, "reached": true,
-                                           "solutions": s.iter().map(sol).collect::<Vec<_>>()}),
-            IkAnswer::NormalNotMet {
-                best_angle,
-                solutions,
-            } => json!({"method": "analytic", "finger": finger,
-                "reached": false, "reason": "normal", "best_normal_error": best_angle,
-                "solutions": solutions.iter().map(sol).collect::<Vec<_>>()}),
-            IkAnswer::Unreachable {
-                distance,
-                closest,
-                joints,
-            } => json!({"method": "analytic", "finger": finger,
-                "reached": false, "reason": "unreachable", "distance": distance, "closest": v3(&closest), "joints": joints}),
-        }
-    } else {
-        let f = &m.fingers[finger];
-        let (link, local, own) = match &taxel {
-            Some(t) => (t.link, t.position, t.normal.into_inner()),
-            None => (f.tip_link, f.tip_point, f.tip_normal.into_inner()),
-        };
-        let t = PointTarget {
-            link,
-            local,
-            target,
-            normal: normal.map(|n| (own, n)),
-        };
-        let opts = DlsOptions {
-            tolerance: tol,
-            normal_tolerance: ntol,
-            ..DlsOptions::default()
-        };
-        let s = m.ik_dls_restarts(&t, 16, &opts).map_err(lib)?;
-        if s.converged {
-            json!({"method": "dls", "finger": finger, "reached": true,
-                   "solutions": [{"joints": s.joints, "position_error": s.residual,
-                                  "normal_error": s.normal_error, "iterations": s.iterations}]})
-        } else {
-            json!({"method": "dls", "finger": finger, "reached": false, "reason": "not converged",
-                   "distance": s.residual, "closest": v3(&s.position), "joints": s.joints,
-                   "normal_error": s.normal_error, "iterations": s.iterations})
-        }
+    let req = PointIk {
+        finger,
+        taxel,
+        target,
+        normal,
+        tolerance: tol,
+        normal_tolerance: ntol,
     };
-    value["point"] = json!(point_name);
-    value["tolerance"] = json!(tol);
-    if normal.is_some() {
-        value["normal_tolerance"] = json!(ntol);
-    }
+    let value = ik_report::point_answer(m, h.pamh.as_ref(), &req).map_err(lib)?;
     print(c.json, &value, table(&value))
 }
 
@@ -295,27 +212,17 @@ fn surface_ik(c: &HandChoice, a: &IkArgs) -> anyhow::Result<()> {
                 }
                 uv
             };
-            let pad = match a.pad_name {
-                Some(name) => m
-                    .pads
-                    .iter()
-                    .position(|p| p.name == name)
-                    .ok_or_else(|| bad_input(format!("--pad-name: no pad {name}")))?,
-                None => {
-                    let last = m.fingers[finger].digits.last().copied();
-                    m.pads
-                        .iter()
-                        .position(|p| p.finger == finger && Some(p.link) == last)
-                        .or_else(|| m.pads.iter().position(|p| p.finger == finger))
-                        .ok_or_else(|| bad_input(format!("finger {finger} has no pads")))?
-                }
-            };
-            if m.pads[pad].finger != finger {
-                return Err(bad_input(format!(
-                    "--pad-name {}: the pad is on finger {}, not {finger}",
-                    m.pads[pad].name, m.pads[pad].finger
-                )));
-            }
+            let pad = ik_report::pad_on(m, finger, a.pad_name).map_err(|e| match e {
+                PickError::NoSuchName => bad_input(format!(
+                    "--pad-name: no pad {}",
+                    a.pad_name.unwrap_or_default()
+                )),
+                PickError::NoPads => bad_input(format!("finger {finger} has no pads")),
+                PickError::OnFinger(f) => bad_input(format!(
+                    "--pad-name {}: the pad is on finger {f}, not {finger}",
+                    a.pad_name.unwrap_or_default()
+                )),
+            })?;
             (
                 SurfaceSpot::Pad {
                     pad,
@@ -334,62 +241,12 @@ fn surface_ik(c: &HandChoice, a: &IkArgs) -> anyhow::Result<()> {
         tolerance: tol,
         normal_tolerance: ntol,
     };
-    let mut rest = vec![0.0f64; m.dof()];
-    m.clamp(&mut rest);
-    let anywhere = matches!(spot, SurfaceSpot::Pad { u, .. } if u.is_nan());
-    let (method, answer) = match (&h.pamh, spot) {
-        (Some(p), SurfaceSpot::Pad { pad, .. }) if anywhere => {
-            ("analytic", p.ik_pad_face(&req, pad, &rest).map_err(lib)?)
-        }
-        (None, _) if anywhere => {
-            return Err(bad_input(
-                "--pad any needs the PAMH's closed form; give a pad point u,v",
-            ))
-        }
-        (Some(p), _) => ("analytic", p.ik_surface(&req, &rest).map_err(lib)?),
-        (None, _) => (
-            "dls",
-            m.ik_surface_dls(&req, 16, &DlsOptions::default())
-                .map_err(lib)?,
-        ),
+    let Some((method, answer)) = ik_report::solve_surface(m, h.pamh.as_ref(), &req).map_err(lib)?
+    else {
+        return Err(bad_input(
+            "--pad any needs the PAMH's closed form; give a pad point u,v",
+        ));
     };
-    let sol = |s: &SurfaceSolution| {
-        let mut v = json!({"joints": s.joints, "position_error": s.position_error,
-                           "normal_error": s.normal_error,
-                           "surface_point": {"link": m.links[s.point.link].name,
-                                             "local": v3(&s.point.local),
-                                             "normal": v3(&s.point.normal)}});
-        if let Some(uv) = s.uv {
-            v["uv"] = json!(uv);
-        }
-        if let Some(b) = &s.branch {
-            v["psi_branch"] = json!(b.psi_branch);
-            v["elbow"] = json!(b.elbow);
-        }
-        v
-    };
-    let mut value = match &answer {
-        SurfaceAnswer::Reached(s) => json!({"reached": true,
-            "solutions": s.iter().map(sol).collect::<Vec<_>>()}),
-        SurfaceAnswer::NormalNotMet {
-            best_angle,
-            solutions,
-        } => json!({"reached": false, "reason": "normal", "best_normal_error": best_angle,
-            "solutions": solutions.iter().map(sol).collect::<Vec<_>>()}),
-        SurfaceAnswer::NoPadPoint => json!({"reached": false, "reason": "no pad point"}),
-        SurfaceAnswer::Unreachable {
-            distance,
-            closest,
-            joints,
-        } => json!({"reached": false, "reason": "unreachable", "distance": distance,
-            "closest": v3(closest), "joints": joints}),
-    };
-    value["method"] = json!(method);
-    value["finger"] = json!(finger);
-    value["point"] = json!(point_name);
-    value["contact"] = v3(&contact);
-    value["normal"] = v3(&normal.normalize());
-    value["tolerance"] = json!(tol);
-    value["normal_tolerance"] = json!(ntol);
+    let value = ik_report::surface_answer(m, method, &answer, &req, &point_name);
     print(c.json, &value, table(&value))
 }

@@ -9,7 +9,7 @@ use clap::Args;
 use feelgrasp::hand::urdf_in::{from_urdf_file, side_from_file};
 use feelgrasp::hand::{builtin, HandError, HandModel, Pamh, PamhParams};
 use nalgebra::Vector3;
-use serde_json::{json, Value};
+use serde_json::Value;
 
 use crate::exit::bad_input;
 
@@ -191,10 +191,6 @@ pub(super) fn parse_vec3(s: &str, what: &str) -> anyhow::Result<Vector3<f64>> {
         )));
     }
     Ok(Vector3::new(v[0], v[1], v[2]))
-}
-
-pub(super) fn v3(v: &Vector3<f64>) -> Value {
-    json!([v.x, v.y, v.z])
 }
 
 pub(super) fn print(json_out: bool, value: &Value, text: String) -> anyhow::Result<()> {

@@ -33,10 +33,12 @@ pub mod builtin;
 pub mod drive;
 pub mod error;
 mod finger_joints;
+pub mod ik_report;
 pub mod io;
 pub mod kinematics;
 pub mod model;
 pub mod pamh;
+pub mod report;
 pub mod spaces;
 
 pub use drive::{actuation, force_feasibility};

@@ -9,18 +9,17 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::Parser;
-use feelgrasp::hand::HandModel;
+use feelgrasp::hand::{report, HandModel};
 use feelgrasp::object::{self, Analysis, AnalyzeOptions, LoadOptions, Mesh, ObjectError};
 use feelgrasp::plan::{FreeRegion, Gripper};
 use feelgrasp::{analyze as analyze_grasp, AnalysisOptions, GraspSpec};
 use serde::Deserialize;
-use serde_json::{json, Map, Value};
+use serde_json::{Map, Value};
 
 use super::cache::stamp;
 use super::protocol::{fields, Failure, Kind, Op};
 use super::service::Service;
-use crate::cmd::hand::taxels_json;
-use crate::cmd::hand_input::{lib, load, v3, HandChoice, Loaded};
+use crate::cmd::hand_input::{lib, load, HandChoice, Loaded};
 use crate::cmd::plan::{analyse, plan_error, ObjectSpec};
 use crate::cmd::plan_config::{config, PlanSettings};
 
@@ -332,16 +331,7 @@ fn hand_fk(service: &Service, r: HandFkRequest) -> Result<String, Failure> {
     let taxels = m
         .taxels_from_links(&poses)
         .map_err(|e| Failure::from_cli(&lib(e), "joints"))?;
-    let links: Vec<Value> = m
-        .links
-        .iter()
-        .zip(&poses)
-        .map(|(l, p)| {
-            let r = p.rotation.into_inner().coords;
-            json!({"name": l.name, "position": v3(&p.translation.vector), "quaternion": [r.x, r.y, r.z, r.w]})
-        })
-        .collect();
-    to_json(&json!({"links": links, "taxels": taxels_json(m, Some(&taxels))}))
+    to_json(&report::fk_json(m, &poses, &taxels))
 }
 
 /// `plan`: the object, the hand and every planner setting of `feelgrasp
