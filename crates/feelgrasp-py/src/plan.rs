@@ -9,6 +9,7 @@ use feelgrasp::feel::learn::{
     compare, learn, CompareOptions, Comparison, LearnOptions, ShapeEstimate, SupportPlane,
 };
 use feelgrasp::feel::{explore, ExecuteOptions, ExploreOptions, ExploreStep};
+use feelgrasp::object::size_check::{self, SizeHints};
 use feelgrasp::object::{self, Analysis, AnalyzeOptions, Mesh};
 use feelgrasp::plan::{plan as run_plan, FreeRegion, Gripper, Plan, PlanConfig, PlanError};
 use pyo3::prelude::*;
@@ -22,52 +23,17 @@ use crate::kwargs::Kwargs;
 use crate::object::{mesh_arg, object_error, warn};
 use crate::plan_config::{config, keyword_of};
 
-/// Smallest bounding-box diagonal of a mesh accepted (m), as the CLI.
-const MIN_DIAGONAL: f64 = 0.005;
-/// Largest bounding-box diagonal accepted (m).
-const MAX_DIAGONAL: f64 = 10.0;
-
 /// Refuses a mesh too small or too large for the hand: the units are most
 /// likely wrong (the CLI's check, with the keywords for the flags).
 fn check_size(mesh: &Mesh, units: &str) -> PyResult<()> {
-    let mut lo = nalgebra::Vector3::repeat(f64::INFINITY);
-    let mut hi = nalgebra::Vector3::repeat(f64::NEG_INFINITY);
-    for &v in mesh.faces.iter().flatten() {
-        let p = mesh.vertices[v as usize];
-        lo = lo.inf(&p);
-        hi = hi.sup(&p);
-    }
-    let diagonal = (hi - lo).norm();
-    let source = &mesh.name;
-    if !diagonal.is_finite() {
-        return Err(bad(format!("mesh: {source}: the mesh has no faces")));
-    }
-    let read_as = match units {
-        "mm" => "millimetres",
-        "cm" => "centimetres",
-        _ => "metres",
+    let hints = SizeHints {
+        enlarge: "if it is this small, scale=S enlarges it",
+        in_metres: "a mesh in metres needs units=\"m\"",
+        shrink: "scale=S shrinks it",
+        in_millimetres: "a mesh in millimetres needs units=\"mm\"",
     };
-    if diagonal < MIN_DIAGONAL {
-        let hint = match units {
-            "m" => "if it is this small, scale=S enlarges it",
-            _ => "a mesh in metres needs units=\"m\"",
-        };
-        return Err(bad(format!(
-            "mesh: {source}: the mesh is only {:.3} mm across (bounding-box diagonal), under {} mm: are the units right? its numbers are read as {read_as}; {hint}",
-            diagonal * 1e3,
-            MIN_DIAGONAL * 1e3
-        )));
-    }
-    if diagonal > MAX_DIAGONAL {
-        let hint = match units {
-            "mm" => "scale=S shrinks it",
-            _ => "a mesh in millimetres needs units=\"mm\"",
-        };
-        return Err(bad(format!(
-            "mesh: {source}: the mesh is {diagonal:.1} m across (bounding-box diagonal), over {MAX_DIAGONAL} m: are the units right? its numbers are read as {read_as}; {hint}"
-        )));
-    }
-    Ok(())
+    size_check::check_size(mesh)
+        .map_err(|p| bad(format!("mesh: {}", p.message(&mesh.name, units, &hints))))
 }
 
 /// Reads the object keywords and the mesh, and analyses it at the density

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::Args;
 use feelgrasp::hand::HandModel;
+use feelgrasp::object::size_check::{self, SizeHints};
 use feelgrasp::object::{self, Analysis, AnalyzeOptions, LoadOptions, Mesh};
 use feelgrasp::plan::{plan, FreeRegion, Gripper, Plan, PlanConfig, PlanError};
 
@@ -17,12 +18,6 @@ use super::hand_input::{lib, load, HandChoice, Loaded};
 use super::plan_config::{config, flag_of, PlanSettings};
 use crate::exit::bad_input;
 use crate::output::write_atomically;
-
-/// Smallest bounding-box diagonal of a mesh accepted (m): below it the units
-/// are most likely wrong.
-const MIN_DIAGONAL: f64 = 0.005;
-/// Largest bounding-box diagonal accepted (m).
-const MAX_DIAGONAL: f64 = 10.0;
 
 /// Arguments of `feelgrasp plan`.
 #[derive(Args)]
@@ -255,48 +250,17 @@ pub(super) fn analyse(args: &ObjectSpec, seed: u64) -> anyhow::Result<Analysis> 
     Ok(analysis)
 }
 
-/// Refuses a mesh whose bounding box is under [`MIN_DIAGONAL`] or over
-/// [`MAX_DIAGONAL`] across: the hand could never grasp it, and the units
-/// are most likely wrong. `units` is what `--units` says the numbers are.
+/// Refuses a mesh whose size betrays wrong units
+/// ([`size_check`](feelgrasp::object::size_check)), with the flags as
+/// remedies. `units` is what `--units` says the numbers are.
 fn check_size(mesh: &Mesh, source: &str, units: &str) -> anyhow::Result<()> {
-    let mut lo = nalgebra::Vector3::repeat(f64::INFINITY);
-    let mut hi = nalgebra::Vector3::repeat(f64::NEG_INFINITY);
-    for &v in mesh.faces.iter().flatten() {
-        let p = mesh.vertices[v as usize];
-        lo = lo.inf(&p);
-        hi = hi.sup(&p);
-    }
-    let diagonal = (hi - lo).norm();
-    if !diagonal.is_finite() {
-        return Err(bad_input(format!("{source}: the mesh has no faces")));
-    }
-    let read_as = match units {
-        "mm" => "millimetres",
-        "cm" => "centimetres",
-        _ => "metres",
+    let hints = SizeHints {
+        enlarge: "if it is this small, --scale S enlarges it",
+        in_metres: "a file in metres needs --units m",
+        shrink: "--scale S shrinks it",
+        in_millimetres: "a file in millimetres needs --units mm",
     };
-    if diagonal < MIN_DIAGONAL {
-        // Reading the numbers in a smaller unit only shrinks the object.
-        let hint = match units {
-            "m" => "if it is this small, --scale S enlarges it",
-            _ => "a file in metres needs --units m",
-        };
-        return Err(bad_input(format!(
-            "{source}: the mesh is only {:.3} mm across (bounding-box diagonal), under {} mm: are the units right? its numbers are read as {read_as}; {hint}",
-            diagonal * 1e3,
-            MIN_DIAGONAL * 1e3
-        )));
-    }
-    if diagonal > MAX_DIAGONAL {
-        let hint = match units {
-            "mm" => "--scale S shrinks it",
-            _ => "a file in millimetres needs --units mm",
-        };
-        return Err(bad_input(format!(
-            "{source}: the mesh is {diagonal:.1} m across (bounding-box diagonal), over {MAX_DIAGONAL} m: are the units right? its numbers are read as {read_as}; {hint}"
-        )));
-    }
-    Ok(())
+    size_check::check_size(mesh).map_err(|p| bad_input(p.message(source, units, &hints)))
 }
 
 /// The planner's refusals as bad input naming the flag (`mesh` the object,

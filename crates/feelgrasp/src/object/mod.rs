@@ -43,6 +43,7 @@ pub mod resting;
 pub mod sections;
 pub mod shape;
 pub mod sites;
+pub mod size_check;
 pub mod skeleton;
 pub mod symmetry;
 pub mod topology;
