@@ -5,16 +5,13 @@
 //! read and refused as the CLI reads it (glue ported from the CLI's
 //! `plan.rs` and `feel.rs`).
 
-use feelgrasp::feel::learn::{
-    compare, learn, CompareOptions, Comparison, LearnOptions, ShapeEstimate, SupportPlane,
-};
-use feelgrasp::feel::{explore, ExecuteOptions, ExploreOptions, ExploreStep};
+use feelgrasp::feel::{explore, ExecuteOptions, ExploreOptions};
+use feelgrasp::feel_report::FeelReport;
 use feelgrasp::object::size_check::{self, SizeHints};
 use feelgrasp::object::{self, Analysis, AnalyzeOptions, Mesh};
 use feelgrasp::plan::{plan as run_plan, FreeRegion, Gripper, Plan, PlanConfig, PlanError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use serde::Serialize;
 
 use crate::convert::to_py;
 use crate::errors::{bad, failed};
@@ -197,20 +194,6 @@ pub fn plan<'py>(
     to_py(py, &p.plan)
 }
 
-/// What `feel --json` prints (the CLI's `FeelReport`, field for field).
-#[derive(Serialize)]
-struct FeelReport {
-    object: String,
-    options: ExploreOptions,
-    grasps: Vec<ExploreStep>,
-    /// What the contacts say about the object.
-    estimate: Option<ShapeEstimate>,
-    /// Why there is no estimate.
-    estimate_error: Option<String>,
-    /// The estimate against the truth from the mesh.
-    truth: Option<Comparison>,
-}
-
 /// Explores `mesh` by touch: `grasps` feel grasps in turn, each away from
 /// what was felt before, carried out against the mesh; what the taxels
 /// felt and what the contacts say about the object — the dict `feelgrasp
@@ -265,43 +248,8 @@ pub fn feel<'py>(
     let report = py.detach(|| -> PyResult<FeelReport> {
         let steps = explore(analysis, gripper, cfg, &opts)
             .map_err(|e| failed(format!("exploring: {e}")))?;
-        let contacts: Vec<([f64; 3], [f64; 3])> = steps
-            .iter()
-            .flat_map(|g| g.contacts.iter().copied())
-            .collect();
-        let pose = cfg.rest.or(analysis.default_pose);
-        let support = pose
-            .and_then(|i| analysis.resting_poses.get(i))
-            .map(SupportPlane::from_pose);
-        let learn_opts = LearnOptions {
-            seed: cfg.seed,
-            ..LearnOptions::default()
-        };
-        let (estimate, estimate_error) = match learn(&contacts, support.as_ref(), &learn_opts) {
-            Ok(e) => (Some(e), None),
-            Err(e) => (None, Some(e.to_string())),
-        };
-        let truth = match &estimate {
-            Some(e) => {
-                let o = CompareOptions {
-                    seed: cfg.seed,
-                    ..CompareOptions::default()
-                };
-                Some(
-                    compare(e, analysis, &o)
-                        .map_err(|e| failed(format!("comparing with the mesh: {e}")))?,
-                )
-            }
-            None => None,
-        };
-        Ok(FeelReport {
-            object,
-            options: opts,
-            grasps: steps,
-            estimate,
-            estimate_error,
-            truth,
-        })
+        FeelReport::learn(object, opts, steps, analysis, cfg)
+            .map_err(|e| failed(format!("comparing with the mesh: {e}")))
     })?;
     to_py(py, &report)
 }

@@ -34,6 +34,7 @@
 pub mod batch;
 pub mod export;
 pub mod feel;
+pub mod feel_report;
 pub mod goal;
 pub mod hand;
 pub mod object;

@@ -17,16 +17,13 @@ use std::path::Path;
 
 use anyhow::Context;
 use clap::Args;
-use feelgrasp::feel::learn::{
-    compare, learn, CompareOptions, Comparison, ImplicitOptions, LearnOptions, ShapeEstimate,
-    SupportPlane,
-};
+use feelgrasp::feel::learn::{Comparison, ImplicitOptions, ShapeEstimate};
 use feelgrasp::feel::{
-    executed_plan, explore, ExecuteOptions, ExploreOptions, ExploreStep, FingerOutcome, Strategy,
+    executed_plan, explore, ExecuteOptions, ExploreOptions, FingerOutcome, Strategy,
 };
+use feelgrasp::feel_report::{support_plane, FeelReport};
 use feelgrasp::object::Mesh;
 use feelgrasp::plan::Gripper;
-use serde::Serialize;
 
 use super::plan::{plan_object, print, write_out, PlanArgs};
 use super::plan_config::config;
@@ -52,20 +49,6 @@ pub struct FeelArgs {
     /// Planned grasps the variance strategy chooses from.
     #[arg(long, default_value_t = 8)]
     candidates: usize,
-}
-
-/// What `feel --json` prints and `feel.json` holds.
-#[derive(Serialize)]
-struct FeelReport {
-    object: String,
-    options: ExploreOptions,
-    grasps: Vec<ExploreStep>,
-    /// What the contacts say about the object.
-    estimate: Option<ShapeEstimate>,
-    /// Why there is no estimate.
-    estimate_error: Option<String>,
-    /// The estimate against the truth from the mesh.
-    truth: Option<Comparison>,
 }
 
 /// Runs `feelgrasp feel`.
@@ -130,41 +113,9 @@ pub fn run(args: FeelArgs) -> anyhow::Result<()> {
         },
     };
     let steps = explore(&analysis, gripper, &cfg, &opts).context("exploring")?;
-    // Learning: the contacts and the table the object rests on.
-    let contacts: Vec<([f64; 3], [f64; 3])> = steps
-        .iter()
-        .flat_map(|g| g.contacts.iter().copied())
-        .collect();
-    let pose = cfg.rest.or(analysis.default_pose);
-    let support = pose
-        .and_then(|i| analysis.resting_poses.get(i))
-        .map(SupportPlane::from_pose);
-    let learn_opts = LearnOptions {
-        seed: cfg.seed,
-        ..LearnOptions::default()
-    };
-    let (estimate, estimate_error) = match learn(&contacts, support.as_ref(), &learn_opts) {
-        Ok(e) => (Some(e), None),
-        Err(e) => (None, Some(e.to_string())),
-    };
-    let truth = match &estimate {
-        Some(e) => {
-            let o = CompareOptions {
-                seed: cfg.seed,
-                ..CompareOptions::default()
-            };
-            Some(compare(e, &analysis, &o).context("comparing with the mesh")?)
-        }
-        None => None,
-    };
-    let report = FeelReport {
-        object: args.plan.mesh.clone(),
-        options: opts,
-        grasps: steps,
-        estimate,
-        estimate_error,
-        truth,
-    };
+    // Learning: what the contacts say about the object, against the mesh.
+    let report = FeelReport::learn(args.plan.mesh.clone(), opts, steps, &analysis, &cfg)
+        .context("comparing with the mesh")?;
     if let Some(dir) = &args.plan.out {
         std::fs::create_dir_all(dir).map_err(|e| {
             bad_input(format!(
@@ -193,6 +144,7 @@ pub fn run(args: FeelArgs) -> anyhow::Result<()> {
     }
     if let Some(dir) = &args.plan.plots {
         let (steps, seed) = (&report.grasps, cfg.seed);
+        let support = support_plane(&analysis, &cfg);
         crate::plots::write_feel(dir, &planned, &analysis, steps, support.as_ref(), seed)?;
     }
     if planned.grasps.is_empty() {
