@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use feelgrasp::grasp::ContactSpec;
 use feelgrasp::screw::Screw;
-use feelgrasp::{analyze, AnalysisOptions, Grasp, GraspSpec};
+use feelgrasp::{analyze, metric_names, AnalysisOptions, Grasp, GraspSpec};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use rayon::prelude::*;
@@ -191,27 +191,13 @@ fn options(metrics: Option<&[String]>) -> PyResult<AnalysisOptions> {
     let Some(list) = metrics else {
         return Ok(AnalysisOptions::default());
     };
-    let mut o = AnalysisOptions::none();
-    for m in list {
-        match m.trim() {
-            "screw" => o.screw = true,
-            "rank" => o.rank = true,
-            "form_closure" => o.form_closure = true,
-            "force_closure" => o.force_closure = true,
-            "force_closure_exact" => o.exact_cone = true,
-            "contact_plane" => o.contact_plane = true,
-            "epsilon_l1" => o.epsilon_l1 = true,
-            "epsilon_linf" => o.epsilon_linf = true,
-            "volume_l1" => o.volume_l1 = true,
-            "sigma" => o.sigma = true,
-            other => {
-                return Err(bad(format!(
-                    "metrics: unknown figure {other:?} (screw, rank, form_closure, force_closure, force_closure_exact, contact_plane, epsilon_l1, epsilon_linf, volume_l1, sigma)"
-                )))
-            }
-        }
-    }
-    Ok(o)
+    metric_names::options(list.iter().map(|m| m.trim())).map_err(|e| {
+        bad(format!(
+            "metrics: unknown figure {:?} ({})",
+            e.name,
+            metric_names::ALL
+        ))
+    })
 }
 
 /// The restraint analysis of one grasp: the dict `feelgrasp quality --json`

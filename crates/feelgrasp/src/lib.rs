@@ -37,6 +37,7 @@ pub mod feel;
 pub mod feel_report;
 pub mod goal;
 pub mod hand;
+pub mod metric_names;
 pub mod object;
 pub mod plan;
 pub mod restraint;

@@ -8,7 +8,7 @@ use std::io::{BufRead, BufWriter, Read, Write};
 
 use anyhow::Context;
 use clap::Args;
-use feelgrasp::{analyze, AnalysisOptions, GraspAnalysis, GraspSpec};
+use feelgrasp::{analyze, metric_names, AnalysisOptions, GraspAnalysis, GraspSpec};
 
 use super::quality_table::print_table;
 use crate::exit::bad_input;
@@ -95,27 +95,13 @@ fn options(metrics: &Option<Vec<String>>) -> anyhow::Result<AnalysisOptions> {
     let Some(list) = metrics else {
         return Ok(AnalysisOptions::default());
     };
-    let mut o = AnalysisOptions::none();
-    for m in list {
-        match m.trim() {
-            "screw" => o.screw = true,
-            "rank" => o.rank = true,
-            "form_closure" => o.form_closure = true,
-            "force_closure" => o.force_closure = true,
-            "force_closure_exact" => o.exact_cone = true,
-            "contact_plane" => o.contact_plane = true,
-            "epsilon_l1" => o.epsilon_l1 = true,
-            "epsilon_linf" => o.epsilon_linf = true,
-            "volume_l1" => o.volume_l1 = true,
-            "sigma" => o.sigma = true,
-            other => {
-                return Err(bad_input(format!(
-                    "--metrics: unknown part {other:?} (screw, rank, form_closure, force_closure, force_closure_exact, contact_plane, epsilon_l1, epsilon_linf, volume_l1, sigma)"
-                )))
-            }
-        }
-    }
-    Ok(o)
+    metric_names::options(list.iter().map(|m| m.trim())).map_err(|e| {
+        bad_input(format!(
+            "--metrics: unknown part {:?} ({})",
+            e.name,
+            metric_names::ALL
+        ))
+    })
 }
 
 /// Parses and validates one grasp (a leading byte-order mark is dropped);

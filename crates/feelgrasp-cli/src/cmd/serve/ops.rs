@@ -12,7 +12,7 @@ use clap::Parser;
 use feelgrasp::hand::{report, HandModel};
 use feelgrasp::object::{self, Analysis, AnalyzeOptions, LoadOptions, Mesh, ObjectError};
 use feelgrasp::plan::{FreeRegion, Gripper};
-use feelgrasp::{analyze as analyze_grasp, AnalysisOptions, GraspSpec};
+use feelgrasp::{analyze as analyze_grasp, metric_names, AnalysisOptions, GraspSpec};
 use serde::Deserialize;
 use serde_json::{Map, Value};
 
@@ -100,30 +100,14 @@ fn grasp_failure(message: &str) -> Failure {
     }
 }
 
-/// The parts `--metrics` names.
+/// The parts `metrics` names (each exactly as given).
 fn metrics(list: &[String]) -> Result<AnalysisOptions, Failure> {
-    let mut o = AnalysisOptions::none();
-    for (k, m) in list.iter().enumerate() {
-        match m.as_str() {
-            "screw" => o.screw = true,
-            "rank" => o.rank = true,
-            "form_closure" => o.form_closure = true,
-            "force_closure" => o.force_closure = true,
-            "force_closure_exact" => o.exact_cone = true,
-            "contact_plane" => o.contact_plane = true,
-            "epsilon_l1" => o.epsilon_l1 = true,
-            "epsilon_linf" => o.epsilon_linf = true,
-            "volume_l1" => o.volume_l1 = true,
-            "sigma" => o.sigma = true,
-            other => {
-                return Err(Failure::bad(
-                    format!("metrics[{k}]"),
-                    format!("unknown part {other:?} (screw, rank, form_closure, force_closure, force_closure_exact, contact_plane, epsilon_l1, epsilon_linf, volume_l1, sigma)"),
-                ))
-            }
-        }
-    }
-    Ok(o)
+    metric_names::options(list.iter().map(String::as_str)).map_err(|e| {
+        Failure::bad(
+            format!("metrics[{}]", e.index),
+            format!("unknown part {:?} ({})", e.name, metric_names::ALL),
+        )
+    })
 }
 
 /// `analyze`: the mesh and `analyze`'s options.
