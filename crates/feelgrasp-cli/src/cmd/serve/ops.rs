@@ -9,18 +9,17 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::Parser;
-use feelgrasp::hand::HandModel;
+use feelgrasp::hand::{report, HandModel};
 use feelgrasp::object::{self, Analysis, AnalyzeOptions, LoadOptions, Mesh, ObjectError};
 use feelgrasp::plan::{FreeRegion, Gripper};
-use feelgrasp::{analyze as analyze_grasp, AnalysisOptions, GraspSpec};
+use feelgrasp::{analyze as analyze_grasp, metric_names, AnalysisOptions, GraspSpec};
 use serde::Deserialize;
-use serde_json::{json, Map, Value};
+use serde_json::{Map, Value};
 
 use super::cache::stamp;
 use super::protocol::{fields, Failure, Kind, Op};
 use super::service::Service;
-use crate::cmd::hand::taxels_json;
-use crate::cmd::hand_input::{lib, load, v3, HandChoice, Loaded};
+use crate::cmd::hand_input::{lib, load, HandChoice, Loaded};
 use crate::cmd::plan::{analyse, plan_error, ObjectSpec};
 use crate::cmd::plan_config::{config, PlanSettings};
 
@@ -101,30 +100,14 @@ fn grasp_failure(message: &str) -> Failure {
     }
 }
 
-/// The parts `--metrics` names.
+/// The parts `metrics` names (each exactly as given).
 fn metrics(list: &[String]) -> Result<AnalysisOptions, Failure> {
-    let mut o = AnalysisOptions::none();
-    for (k, m) in list.iter().enumerate() {
-        match m.as_str() {
-            "screw" => o.screw = true,
-            "rank" => o.rank = true,
-            "form_closure" => o.form_closure = true,
-            "force_closure" => o.force_closure = true,
-            "force_closure_exact" => o.exact_cone = true,
-            "contact_plane" => o.contact_plane = true,
-            "epsilon_l1" => o.epsilon_l1 = true,
-            "epsilon_linf" => o.epsilon_linf = true,
-            "volume_l1" => o.volume_l1 = true,
-            "sigma" => o.sigma = true,
-            other => {
-                return Err(Failure::bad(
-                    format!("metrics[{k}]"),
-                    format!("unknown part {other:?} (screw, rank, form_closure, force_closure, force_closure_exact, contact_plane, epsilon_l1, epsilon_linf, volume_l1, sigma)"),
-                ))
-            }
-        }
-    }
-    Ok(o)
+    metric_names::options(list.iter().map(String::as_str)).map_err(|e| {
+        Failure::bad(
+            format!("metrics[{}]", e.index),
+            format!("unknown part {:?} ({})", e.name, metric_names::ALL),
+        )
+    })
 }
 
 /// `analyze`: the mesh and `analyze`'s options.
@@ -332,16 +315,7 @@ fn hand_fk(service: &Service, r: HandFkRequest) -> Result<String, Failure> {
     let taxels = m
         .taxels_from_links(&poses)
         .map_err(|e| Failure::from_cli(&lib(e), "joints"))?;
-    let links: Vec<Value> = m
-        .links
-        .iter()
-        .zip(&poses)
-        .map(|(l, p)| {
-            let r = p.rotation.into_inner().coords;
-            json!({"name": l.name, "position": v3(&p.translation.vector), "quaternion": [r.x, r.y, r.z, r.w]})
-        })
-        .collect();
-    to_json(&json!({"links": links, "taxels": taxels_json(m, Some(&taxels))}))
+    to_json(&report::fk_json(m, &poses, &taxels))
 }
 
 /// `plan`: the object, the hand and every planner setting of `feelgrasp
