@@ -5,8 +5,8 @@
 //! read and refused as the CLI reads it (glue ported from the CLI's
 //! `plan.rs` and `feel.rs`).
 
+use feelgrasp::feel::report::FeelReport;
 use feelgrasp::feel::{explore, ExecuteOptions, ExploreOptions};
-use feelgrasp::feel_report::FeelReport;
 use feelgrasp::object::size_check::{self, SizeHints};
 use feelgrasp::object::{self, Analysis, AnalyzeOptions, Mesh};
 use feelgrasp::plan::{plan as run_plan, FreeRegion, Gripper, Plan, PlanConfig, PlanError};

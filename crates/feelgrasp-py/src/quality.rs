@@ -6,8 +6,9 @@
 use std::time::{Duration, Instant};
 
 use feelgrasp::grasp::ContactSpec;
+use feelgrasp::restraint::metric_names;
 use feelgrasp::screw::Screw;
-use feelgrasp::{analyze, metric_names, AnalysisOptions, Grasp, GraspSpec};
+use feelgrasp::{analyze, AnalysisOptions, Grasp, GraspSpec};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use rayon::prelude::*;

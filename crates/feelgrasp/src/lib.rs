@@ -34,10 +34,8 @@
 pub mod batch;
 pub mod export;
 pub mod feel;
-pub mod feel_report;
 pub mod goal;
 pub mod hand;
-pub mod metric_names;
 pub mod object;
 pub mod plan;
 pub mod restraint;

@@ -18,10 +18,10 @@ use std::path::Path;
 use anyhow::Context;
 use clap::Args;
 use feelgrasp::feel::learn::{Comparison, ImplicitOptions, ShapeEstimate};
+use feelgrasp::feel::report::{support_plane, FeelReport};
 use feelgrasp::feel::{
     executed_plan, explore, ExecuteOptions, ExploreOptions, FingerOutcome, Strategy,
 };
-use feelgrasp::feel_report::{support_plane, FeelReport};
 use feelgrasp::object::Mesh;
 use feelgrasp::plan::Gripper;
 

@@ -8,7 +8,8 @@ use std::io::{BufRead, BufWriter, Read, Write};
 
 use anyhow::Context;
 use clap::Args;
-use feelgrasp::{analyze, metric_names, AnalysisOptions, GraspAnalysis, GraspSpec};
+use feelgrasp::restraint::metric_names;
+use feelgrasp::{analyze, AnalysisOptions, GraspAnalysis, GraspSpec};
 
 use super::quality_table::print_table;
 use crate::exit::bad_input;

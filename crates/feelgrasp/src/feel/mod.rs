@@ -15,13 +15,16 @@
 //! - [`executed`]: the executed grasps in the plan's schema, for the
 //!   validation's MuJoCo check;
 //! - [`learn`]: what the contacts say about the object (centre, axes,
-//!   extents, class, hole, a surface), and how that compares with the truth.
+//!   extents, class, hole, a surface), and how that compares with the truth;
+//! - [`report`]: what `feelgrasp feel` and the Python package report of an
+//!   exploration (the learnt object next to the truth).
 
 pub mod equilibrium;
 pub mod execute;
 pub mod executed;
 pub mod explore;
 pub mod learn;
+pub mod report;
 pub mod taxels;
 
 pub use equilibrium::{equilibrium, Equilibrium};

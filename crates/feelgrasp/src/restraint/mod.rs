@@ -16,6 +16,7 @@
 //! - [`quality`]: the Ferrari–Canny epsilon (L1 and Linf), the L1 hull
 //!   volume and grasp-matrix singular values, by an exact 6-D method;
 //! - [`analysis`]: all of the above for one grasp, as one report;
+//! - [`metric_names`]: the names of its figures, as `--metrics` takes them;
 //! - [`examples`]: the built-in reference grasps;
 //! - [`linalg`]: numerical rank and subspace bases, with capped SVDs;
 //! - [`error`]: why a grasp or a quality figure was refused.
@@ -28,5 +29,6 @@ pub mod error;
 pub mod examples;
 pub mod grasp;
 pub mod linalg;
+pub mod metric_names;
 pub mod quality;
 pub mod screw;

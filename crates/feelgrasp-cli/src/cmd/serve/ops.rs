@@ -12,7 +12,8 @@ use clap::Parser;
 use feelgrasp::hand::{report, HandModel};
 use feelgrasp::object::{self, Analysis, AnalyzeOptions, LoadOptions, Mesh, ObjectError};
 use feelgrasp::plan::{FreeRegion, Gripper};
-use feelgrasp::{analyze as analyze_grasp, metric_names, AnalysisOptions, GraspSpec};
+use feelgrasp::restraint::metric_names;
+use feelgrasp::{analyze as analyze_grasp, AnalysisOptions, GraspSpec};
 use serde::Deserialize;
 use serde_json::{Map, Value};
 

@@ -4,7 +4,7 @@
 //! to compute.
 //!
 //! ```
-//! use feelgrasp::metric_names::{options, UnknownMetric};
+//! use feelgrasp::restraint::metric_names::{options, UnknownMetric};
 //! let o = options(["rank", "sigma"]).unwrap();
 //! assert!(o.rank && o.sigma && !o.screw);
 //! let e = options(["rank", "nope"]).unwrap_err();
