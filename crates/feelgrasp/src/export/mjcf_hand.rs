@@ -89,14 +89,14 @@ pub const SKIN_PLATE: f64 = 0.002;
 /// The skin over `link`'s taxels as box geoms, one per taxel: its outer
 /// face the taxel's square (centre, normal and sides of
 /// [`crate::hand::model::Taxel`], in the frame the taxel readings use,
-/// [`crate::feel::taxels::taxel_frame`]), [`SKIN_PLATE`] thick, massless.
+/// [`crate::hand::model::Taxel::frame`]), [`SKIN_PLATE`] thick, massless.
 /// The PAMH's planar arrays stand off its round digits at their sides, so
 /// a grasp executed against the skin ([`crate::feel::execute`]) touches
 /// the object with these plates before the digit itself.
 pub fn skin_geoms(hand: &HandModel, link: usize) -> String {
     let mut s = String::new();
     for t in hand.taxels.iter().filter(|t| t.link == link) {
-        let frame = crate::feel::taxels::taxel_frame(t);
+        let frame = t.frame();
         let rot = nalgebra::UnitQuaternion::from_matrix(&frame);
         let centre = t.position - t.normal.into_inner() * (0.5 * SKIN_PLATE);
         let half = Vector3::new(0.5 * t.size[0], 0.5 * t.size[1], 0.5 * SKIN_PLATE);

@@ -251,7 +251,7 @@ fn skin_below_table(
     let plate = crate::export::mjcf_hand::SKIN_PLATE;
     let mut worst: Option<(String, f64)> = None;
     for t in &hand.taxels {
-        let f = super::taxels::taxel_frame(t);
+        let f = t.frame();
         let (a, b, n) = (f.column(0), f.column(1), f.column(2));
         for (su, sv, sn) in (0..8).map(|k| (k & 1, (k >> 1) & 1, k >> 2)) {
             let corner = t.position

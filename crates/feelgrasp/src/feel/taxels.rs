@@ -96,12 +96,6 @@ pub struct TaxelReading {
     pub normal_object: Option<[f64; 3]>,
 }
 
-/// The taxel's frame in its link's (columns): along its first side, along
-/// its second, its outward normal ([`crate::hand::model::Taxel::frame`]).
-pub fn taxel_frame(t: &crate::hand::model::Taxel) -> nalgebra::Matrix3<f64> {
-    t.frame()
-}
-
 /// A standard normal draw (Box-Muller), so that the readings need only the
 /// seeded generator.
 fn gaussian(rng: &mut ChaCha8Rng) -> f64 {

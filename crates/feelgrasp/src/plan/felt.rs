@@ -13,8 +13,7 @@
 //! a diagonal of its rectangle within that distance of the true mesh, or
 //! its centre inside the object. That is a necessary condition for a
 //! reading; the execution with the skin model ([`crate::feel::taxels`])
-//! decides what is read. A link with no taxel on its body is not judged
-//! (the hand feels nothing there whatever the grasp).
+//! decides what is read.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
@@ -29,11 +28,6 @@ pub const PRESS: f64 = 0.001;
 /// by fixed joints only.
 pub fn same_body(hand: &HandModel, a: usize, b: usize) -> bool {
     a == b || hand.fixed_offset(a, b).is_some() || hand.fixed_offset(b, a).is_some()
-}
-
-/// Whether any taxel sits on the body of `link`.
-pub fn has_taxels(hand: &HandModel, link: usize) -> bool {
-    hand.taxels.iter().any(|t| same_body(hand, t.link, link))
 }
 
 /// Whether some taxel of the body of `link` comes within [`PRESS`] of the

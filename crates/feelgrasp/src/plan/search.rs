@@ -13,7 +13,7 @@ use super::candidates::{in_region, Candidate};
 use super::closing::{ClosingHand, Placement};
 use super::config::PlanConfig;
 use super::error::Result;
-use super::felt::{has_taxels, link_can_feel};
+use super::felt::link_can_feel;
 use super::fit_starts::kabsch;
 use super::grasp_check::{
     clearance_fault, collision_space_pairs, in_workspace, load_cases, ForceOutcome, ForceSetting,
@@ -708,16 +708,14 @@ fn pose_chunk(
     Ok(configs)
 }
 
-/// Whether every touching link of `cf` that carries taxels can feel the
-/// object ([`link_can_feel`]: a taxel of its body within a millimetre of
-/// the mesh). A link with no taxel on its body is not judged: the hand
-/// can feel nothing there whatever the grasp (the Barrett-like hand's
-/// proximal links).
+/// Whether every touching link of `cf` can feel the object
+/// ([`link_can_feel`]: a taxel of its body within a millimetre of the mesh).
 fn felt_everywhere(hand: &HandModel, cf: &Configuration, object: &MeshQuery) -> Result<bool> {
     let links = hand.link_poses(&cf.joints)?;
-    Ok(cf.touches.iter().all(|t| {
-        !has_taxels(hand, t.link) || link_can_feel(hand, &links, &cf.palm, object, t.link)
-    }))
+    Ok(cf
+        .touches
+        .iter()
+        .all(|t| link_can_feel(hand, &links, &cf.palm, object, t.link)))
 }
 
 /// Normal tolerance of the optimiser's touches (rad): a round link's side

@@ -58,7 +58,6 @@ pub(crate) const MAX_VARIABLES: usize = 40;
 /// basis of `A`'s null space and `x0 = A^+ b_eq`. Built once; solved for
 /// any right-hand side `b` of the program's rows.
 pub(crate) struct SmallSocp {
-    n: usize,
     /// Rows of the program that are equalities, and those that are not.
     eq_rows: Vec<usize>,
     ineq_rows: Vec<usize>,
@@ -132,7 +131,6 @@ impl SmallSocp {
             .copied()
             .collect();
         Some(SmallSocp {
-            n,
             eq_rows,
             ineq_rows,
             a,
@@ -179,7 +177,6 @@ impl SmallSocp {
         }
         let u = reduced.solve()?;
         let x = x0 + &self.null * DVector::from_column_slice(&u);
-        debug_assert_eq!(x.len(), self.n);
         Some(x.iter().copied().collect())
     }
 }
