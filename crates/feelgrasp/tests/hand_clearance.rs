@@ -418,3 +418,45 @@ fn random_capsules_against_a_torus_agree_with_dense_samples() {
         "{apart} apart, {overlapping} overlapping"
     );
 }
+
+#[test]
+fn the_palm_alone_clears_the_table_by_its_analytic_lowest_point() {
+    // The PAMH's palm plate is the half-disc of radius 50 mm on the palm's
+    // +x side. With the palm's x pointing down and its normal along the
+    // table's -y, the arc's lowest point is 50 mm below the palm origin,
+    // whatever the joints: the test on the links fixed to the palm needs
+    // none.
+    let pamh = Pamh::builtin();
+    let c = HandClearance::new(&pamh.model).unwrap();
+    let rot = UnitQuaternion::from_basis_unchecked(&[-Vector3::z(), Vector3::x(), -Vector3::y()]);
+    let table = Isometry3::identity();
+    let palm = |h: f64| Isometry3::from_parts(Translation3::new(0.01, -0.02, h), rot);
+    let radius = pamh.params.palm_radius;
+    assert!(c
+        .rigid_clear_of_table(&palm(radius + 5e-4), &table, 0.0)
+        .unwrap());
+    assert!(!c
+        .rigid_clear_of_table(&palm(radius - 5e-4), &table, 0.0)
+        .unwrap());
+    // 0.5 mm in, within a 1 mm tolerance.
+    assert!(c
+        .rigid_clear_of_table(&palm(radius - 5e-4), &table, 1e-3)
+        .unwrap());
+    // The object frame turned and moved on the table: the same heights.
+    let on_table = Isometry3::new(Vector3::new(0.1, 0.2, 0.03), Vector3::new(0.0, 0.0, 0.7));
+    let moved = |h: f64| on_table.inverse() * palm(h);
+    assert!(c
+        .rigid_clear_of_table(&moved(radius + 5e-4), &on_table, 0.0)
+        .unwrap());
+    assert!(!c
+        .rigid_clear_of_table(&moved(radius - 5e-4), &on_table, 0.0)
+        .unwrap());
+    // Where it fails, the full verdict fails on the table too, at any joints.
+    let q = pamh.model.mid_joints();
+    let s = feelgrasp::hand::clearance::Scene {
+        palm_pose: palm(radius - 5e-4),
+        object: None,
+        resting_pose: Some(table),
+    };
+    assert_eq!(c.verdict(&q, &s, 0.0).unwrap(), Some(PairClass::HandTable));
+}

@@ -612,8 +612,30 @@ fn pose_chunk(
             })
             .collect()
     });
+    // The palm and the links bolted to it are placed by the palm pose
+    // alone: the clearance stage's table test on them, before the inverse
+    // kinematics (the clearance would refuse the same configurations).
+    let mut in_table = 0;
+    let mut kept = Vec::with_capacity(poses.len());
+    timed(&mut n[WORKSPACE], || -> Result<()> {
+        for s in poses {
+            let clear = matches!(s, Seed::Closing(_))
+                || ctx.clearance.rigid_clear_of_table(
+                    s.palm(),
+                    &ctx.on_table,
+                    ctx.cfg.penetration_tolerance,
+                )?;
+            if clear {
+                kept.push(s);
+            } else {
+                in_table += 1;
+            }
+        }
+        Ok(())
+    })?;
+    let poses = kept;
     n[WORKSPACE].output += poses.len();
-    for _ in 0..before - poses.len() - held {
+    for _ in 0..before - poses.len() - held - in_table {
         n[WORKSPACE]
             .reasons
             .add("a contact outside its finger's workspace (eqs. 5-7)");
@@ -622,6 +644,11 @@ fn pose_chunk(
         n[WORKSPACE]
             .reasons
             .add("the palm plate would hold the object");
+    }
+    for _ in 0..in_table {
+        n[WORKSPACE]
+            .reasons
+            .add("the palm would penetrate the table");
     }
     n[CSPACE].input += poses.len();
     let pairs: Vec<usize> = timed(&mut n[CSPACE], || {

@@ -41,7 +41,7 @@ use crate::hand::collision::{
 };
 use crate::hand::error::{HandError, Result};
 use crate::hand::link_object::{object_penetrates, object_separation};
-use crate::hand::model::HandModel;
+use crate::hand::model::{HandModel, JointKind};
 use crate::hand::penetration::links_penetrate;
 use crate::object::queries::MeshQuery;
 
@@ -195,6 +195,22 @@ pub struct HandClearance {
     pairs: Vec<(usize, usize)>,
     skipped: Vec<SkippedPair>,
     without_geometry: Vec<String>,
+    /// Links with geometry fixed to the root (every joint on the way is
+    /// fixed), with their poses in the root's frame: where they are does
+    /// not depend on the joints.
+    rigid: Vec<(usize, Isometry3<f64>)>,
+}
+
+/// Whether every joint between `link` and the root is fixed.
+fn fixed_to_root(hand: &HandModel, link: usize) -> bool {
+    let mut cur = link;
+    while let Some(k) = hand.parent_joint[cur] {
+        if hand.joints[k].kind != JointKind::Fixed {
+            return false;
+        }
+        cur = hand.joints[k].parent;
+    }
+    true
 }
 
 /// The nearest ancestor of `link` that has geometry, if any: the link it
@@ -252,8 +268,15 @@ impl HandClearance {
                 }
             }
         }
+        let rest = hand.mid_joints();
+        let poses = hand.link_poses(&rest)?;
+        let rigid = (0..n)
+            .filter(|&l| !shapes[l].is_empty() && fixed_to_root(hand, l))
+            .map(|l| (l, poses[l]))
+            .collect();
         Ok(HandClearance {
             hand: hand.clone(),
+            rigid,
             names: hand
                 .links
                 .iter()
@@ -445,6 +468,30 @@ impl HandClearance {
 }
 
 impl HandClearance {
+    /// Whether the links fixed to the root (the palm and what is bolted to
+    /// it) stay clear of the table, within `tolerance` (m) of penetration,
+    /// with the palm at `palm_pose` (object frame): the verdict's table
+    /// test on the links whose place needs no joint angles, so a planner
+    /// can run it before the inverse kinematics.
+    pub fn rigid_clear_of_table(
+        &self,
+        palm_pose: &Isometry3<f64>,
+        resting_pose: &Isometry3<f64>,
+        tolerance: f64,
+    ) -> Result<bool> {
+        let inv = resting_pose.inverse();
+        let (origin, up) = (inv.translation.vector, inv.rotation * Vector3::z());
+        for (l, pose) in &self.rigid {
+            let w = palm_pose * pose;
+            for s in &self.shapes[*l] {
+                if table_separation(&w, s, &origin, &up)?.signed_distance < -tolerance {
+                    return Ok(false);
+                }
+            }
+        }
+        Ok(true)
+    }
+
     /// Whether every link with geometry stays at least `height` above the
     /// table (the object resting at `resting_pose` on it) with the palm at
     /// `palm_pose` (object frame): the verdict's table test alone.
