@@ -69,10 +69,24 @@ fn planned_grasps_close_onto_the_sphere_where_the_plan_says() {
             assert!(f.force >= opts.target_force, "{f:?}");
             // Touches no later than at the planned angles (path 1), where
             // the plan's forward kinematics puts its contacts; the planar
-            // taxel arrays stand off the round digits at their sides
-            // (docs/feel.md), so the skin may touch a little before.
+            // taxel arrays stand off the round digits at their sides by
+            // up to 2.1 mm (docs/feel.md), so the skin may touch a little
+            // before: within 0.06 rad of the planned angles (2.1 mm at
+            // digit 3's length), however short the closing path is.
             let t = f.touched_at.unwrap();
-            assert!(t > 0.5 && t < 1.0 + 0.03, "{} touched at {t}", f.finger);
+            let i = ["thumb", "finger1", "finger2"]
+                .iter()
+                .position(|n| *n == f.finger)
+                .unwrap();
+            let range = feelgrasp::hand::pamh::finger_joint_range(i);
+            let path: f64 = range.map(|j| (at[j] - pre[j]).powi(2)).sum::<f64>().sqrt();
+            assert!(t < 1.0 + 0.03, "{} touched at {t}", f.finger);
+            assert!(
+                (1.0 - t) * path < 0.06,
+                "{} touched at {t}, {} rad before the planned angles",
+                f.finger,
+                (1.0 - t) * path
+            );
         }
         // Every planned link touches, by its surface or its taxels.
         let link_of = |name: &str| {

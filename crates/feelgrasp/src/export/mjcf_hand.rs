@@ -82,9 +82,7 @@ pub struct HandXmlOptions<'a> {
     pub skin: bool,
 }
 
-/// Thickness of a skin plate (m): it reaches into the digit under the
-/// middle column; only its outer face, the taxel, matters.
-pub const SKIN_PLATE: f64 = 0.002;
+pub use crate::hand::skin::SKIN_PLATE;
 
 /// The skin over `link`'s taxels as box geoms, one per taxel: its outer
 /// face the taxel's square (centre, normal and sides of

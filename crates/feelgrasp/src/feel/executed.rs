@@ -38,6 +38,7 @@ use super::explore::ExploreStep;
 use crate::goal::Goal;
 use crate::hand::error::HandError;
 use crate::hand::model::HandModel;
+use crate::hand::skin::skin_below_table;
 use crate::plan::config::PlanConfig;
 use crate::plan::schema::{Plan, PlanHand, PlanObject, Pose, PLAN_SCHEMA_VERSION};
 
@@ -238,35 +239,6 @@ fn arr(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-/// The deepest a skin plate (the box of [`crate::export::mjcf_hand::skin_geoms`])
-/// reaches below the table at joints `q`, with its taxel; `palm` in the
-/// object frame, `on_table` the object frame in the table frame (z up).
-fn skin_below_table(
-    hand: &HandModel,
-    q: &[f64],
-    palm: &Isometry3<f64>,
-    on_table: &Isometry3<f64>,
-) -> Result<Option<(String, f64)>, ExecutedError> {
-    let poses = hand.link_poses(q)?;
-    let plate = crate::export::mjcf_hand::SKIN_PLATE;
-    let mut worst: Option<(String, f64)> = None;
-    for t in &hand.taxels {
-        let f = t.frame();
-        let (a, b, n) = (f.column(0), f.column(1), f.column(2));
-        for (su, sv, sn) in (0..8).map(|k| (k & 1, (k >> 1) & 1, k >> 2)) {
-            let corner = t.position
-                + a * ((su as f64 - 0.5) * t.size[0])
-                + b * ((sv as f64 - 0.5) * t.size[1])
-                - n * (sn as f64 * plate);
-            let z = (on_table * palm * poses[t.link] * Point3::from(corner)).z;
-            if z < 0.0 && worst.as_ref().is_none_or(|w| -z > w.1) {
-                worst = Some((t.name.clone(), -z));
-            }
-        }
-    }
-    Ok(worst)
-}
-
 /// The executed grasp of `step`, with `hand` the model it was executed
 /// with, `com` the object's centre of mass (object frame) and `on_table`
 /// the object frame in the table frame. Fails with a left-out reason
@@ -318,9 +290,9 @@ pub fn executed_grasp(
     let palm = planned.palm_pose.isometry();
     let pre: Vec<f64> = names.iter().map(|n| planned.preshape[n]).collect();
     for (at, joints) in [("preshape", &pre), ("reached angles", q)] {
-        if let Some((taxel, depth)) = skin_below_table(hand, joints, &palm, on_table)? {
+        if let Some((k, depth)) = skin_below_table(hand, joints, &palm, on_table)? {
             return Err(ExecutedError::SkinInTable {
-                taxel,
+                taxel: hand.taxels[k].name.clone(),
                 depth_mm: 1e3 * depth,
                 at,
             });

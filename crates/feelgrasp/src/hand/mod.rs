@@ -44,7 +44,9 @@ pub mod spaces;
 pub use drive::{actuation, force_feasibility};
 pub use io::{inertia, mesh, side, stl, urdf_in, urdf_out};
 pub use kinematics::{contact_point, dh, fk, ik_dls, ik_pad, ik_pamh, ik_surface, jacobian};
-pub use spaces::{clearance, collision, link_object, penetration, segment_mesh, voxel, workspace};
+pub use spaces::{
+    clearance, collision, link_object, penetration, segment_mesh, skin, voxel, workspace,
+};
 
 pub use actuation::{
     Actuator, DriveResponse, DriveState, FingerForce, ForceCheck, JointServo, ServoMode,

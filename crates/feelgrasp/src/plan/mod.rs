@@ -52,6 +52,7 @@ mod fit_starts;
 pub mod grasp_check;
 pub mod palm_fit;
 pub mod palm_pamh;
+pub mod palm_thumb;
 mod pipeline;
 pub mod ranking;
 pub mod report;

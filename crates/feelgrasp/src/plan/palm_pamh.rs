@@ -12,19 +12,15 @@
 //! +-20 degrees, and the palm turned in the fingers' plane (its `y` from
 //! the line) by 0, +-15 and +-30 degrees.
 //!
-//! With `x` and the turn fixed, the palm's place in the plane is solved.
-//! A digit-3 pad touching at a foot `s` along the digit from joint 3 fixes
-//! the digit's direction `e` (square to the normal in the plane, `e = n x
-//! z_f` with `z_f` the finger's joint axis), so joint 3 is at `f - s e`,
-//! and joint 2, at `P + c` for palm origin `P` (`c` = the base plus `L1`
-//! along the palm normal), must lie at `L2` from it: `P` is on the circle
-//! of radius `L2` about `f - s e - c`. The two fingers' circles meet in at
-//! most two points: the palm's place. The feet are tried at a quarter,
-//! half and three quarters of the pad, and with the fingertip caps pushing
-//! along their digits (`e` along the normal, `s = L3`). A digit-2 pad
-//! touching at `s` puts joint 2 itself at `f - s e`, which places the palm
-//! at once (the other finger's closed form then decides): feet at a
-//! quarter, half and three quarters of digit 2, for either finger.
+//! With the axes fixed, the palm's place along `x` is the fingers' plane,
+//! and its place in the plane comes two ways, both sifted by the same
+//! cheap planar tests of all three digits ([`super::palm_thumb`]):
+//!
+//! - solved for the thumb's pads: the thumb's plane gives the place along
+//!   `y` (for each tilt of the normal about the digit's core), and each
+//!   digit's touch a height ([`super::palm_thumb::thumb_pad_places`]);
+//! - solved for the opposed pair, the thumb's cap left free (a cap touches
+//!   at any tilt): the two fingers' circles ([`pair_places`]).
 //!
 //! At each pose each finger's touch is then solved in closed form (which
 //! also checks the joint limits): [`Pamh::ik_pad_face`] (a pad anywhere on
@@ -34,6 +30,7 @@ use nalgebra::{
     Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
 };
 
+use super::palm_thumb::{thumb_pad_places, DigitTest, PalmAxes};
 use super::touch::{Configuration, Touch};
 use crate::hand::contact_point::SurfaceSpot;
 use crate::hand::ik_surface::{SurfaceAnswer, SurfaceRequest, SurfaceSolution};
@@ -47,7 +44,8 @@ pub const THUMB: usize = 0;
 const X_TURNS: [f64; 3] = [0.0, 0.35, -0.35];
 /// Turns of the palm in the fingers' plane (rad).
 const PLANE_TURNS: [f64; 5] = [0.0, 0.26, -0.26, 0.52, -0.52];
-/// Places of the feet along digit 3's pad (fractions of `L3`).
+/// Places of the feet along digit 3's pad (fractions of `L3`), for the
+/// pair's circles.
 const PAD_PLACES: [f64; 3] = [0.25, 0.5, 0.75];
 
 /// The two points where circles of radius `rad` about `a` and `b` (2-D
@@ -67,6 +65,63 @@ fn circles_meet(a: [f64; 2], b: [f64; 2], rad: f64) -> Vec<[f64; 2]> {
     ]
 }
 
+/// The palm's places `[o_y, o_z]` at which the opposed pair (contacts 0
+/// and 1) touches, the thumb left free: a digit-3 pad touching at `s`
+/// along the digit fixes the digit's direction `e` (square to the normal
+/// in the plane, `e = n x z_f` with `z_f` the finger's joint axis), so
+/// joint 3 is at `f - s e`, and joint 2, at `P + c` for palm origin `P`
+/// (`c` = the base plus `L1` along the palm normal), must lie at `L2` from
+/// it: `P` is on the circle of radius `L2` about `f - s e - c`, and the two
+/// fingers' circles meet in at most two points. The feet are tried at a
+/// quarter, half and three quarters of each pad, and with the fingertip
+/// caps pushing along their digits; a digit-2 pad touching at `s` puts
+/// joint 2 at `f - s e` at once. These are the places for a thumb touching
+/// with its cap, which leaves the place along `y` free
+/// ([`super::palm_thumb`] solves the thumb's pads).
+fn pair_places(
+    pamh: &Pamh,
+    axes: &PalmAxes,
+    feet: &[Vector3<f64>; 3],
+    normals: &[Vector3<f64>; 3],
+) -> Vec<[f64; 2]> {
+    let prm = &pamh.params;
+    let [l1, l2, l3] = prm.digit_lengths;
+    let PalmAxes { x, y, z, .. } = axes;
+    let plane = |v: &Vector3<f64>| [v.dot(y), v.dot(z)];
+    let c = prm.finger_bases.map(|b| y * b[1] + z * (b[2] + l1));
+    let axis = [*x, -x];
+    let dir = |k: usize, pad: bool| {
+        let mut n = normals[k] - x * x.dot(&normals[k]);
+        if n.norm() < 1e-6 {
+            n = *z;
+        }
+        let n = n.normalize();
+        if pad {
+            n.cross(&axis[k])
+        } else {
+            n
+        }
+    };
+    let mut modes: Vec<[(Vector3<f64>, f64); 2]> = Vec::new();
+    for &s1 in &PAD_PLACES {
+        for &s2 in &PAD_PLACES {
+            modes.push([(dir(0, true), s1 * l3), (dir(1, true), s2 * l3)]);
+        }
+    }
+    modes.push([(dir(0, false), l3), (dir(1, false), l3)]);
+    let mut places = Vec::new();
+    for m in modes {
+        let centre = |k: usize| plane(&(feet[k] - m[k].0 * m[k].1 - c[k]));
+        places.extend(circles_meet(centre(0), centre(1), l2));
+    }
+    for k in 0..2 {
+        for &s in &PAD_PLACES {
+            places.push(plane(&(feet[k] - dir(k, true) * (s * l2) - c[k])));
+        }
+    }
+    places
+}
+
 /// The palm poses of the family for contacts touched by finger 1, finger 2
 /// and the thumb (object frame, inward normals), palm poses in the object
 /// frame. The search drops those whose palm plate would hold a vertex of
@@ -79,7 +134,6 @@ pub fn palm_poses(
     r: f64,
 ) -> Vec<Isometry3<f64>> {
     let prm = &pamh.params;
-    let [l1, l2, l3] = prm.digit_lengths;
     let feet: [Vector3<f64>; 3] = std::array::from_fn(|k| points[k] - normals[k] * r);
     let d = feet[0] - feet[1];
     let w = d.norm();
@@ -101,48 +155,20 @@ pub fn palm_poses(
         for &gy in &PLANE_TURNS {
             let y = Rotation3::from_axis_angle(&Unit::new_normalize(x), gy) * y0;
             let z = x.cross(&y);
-            // In-plane coordinates (along y, z) of a vector.
-            let plane = |v: &Vector3<f64>| [v.dot(&y), v.dot(&z)];
-            // Joint 2 of each finger from the palm origin, and its digit 3
-            // direction for a pad or a cap touch.
-            let c = [bases[0], bases[1]].map(|b| y * b.y + z * (b.z + l1));
-            let axis = [x, -x];
-            let mut modes: Vec<[(Vector3<f64>, f64); 2]> = Vec::new();
-            let dir = |k: usize, pad: bool| {
-                let mut n = normals[k] - x * x.dot(&normals[k]);
-                if n.norm() < 1e-6 {
-                    n = z;
-                }
-                let n = n.normalize();
-                if pad {
-                    n.cross(&axis[k])
-                } else {
-                    n
-                }
-            };
-            for &s1 in &PAD_PLACES {
-                for &s2 in &PAD_PLACES {
-                    modes.push([(dir(0, true), s1 * l3), (dir(1, true), s2 * l3)]);
-                }
-            }
-            modes.push([(dir(0, false), l3), (dir(1, false), l3)]);
             let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
                 Matrix3::from_columns(&[x, y, z]),
             ));
-            let mut places: Vec<[f64; 2]> = Vec::new();
-            for m in modes {
-                let centre = |k: usize| plane(&(feet[k] - m[k].0 * m[k].1 - c[k]));
-                places.extend(circles_meet(centre(0), centre(1), l2));
-            }
-            // A digit-2 pad touching at `s` puts joint 2 at `f - s e`: the
-            // palm's place follows; the other finger's closed form decides.
-            for k in 0..2 {
-                for &s in &PAD_PLACES {
-                    places.push(plane(&(feet[k] - dir(k, true) * (s * l2) - c[k])));
-                }
-            }
+            let o_x = feet[0].dot(&x) - plane_x;
+            let axes = PalmAxes { x, y, z, o_x };
+            let test = DigitTest::new(pamh, &axes, &feet, normals);
+            let mut places = thumb_pad_places(&test);
+            places.extend(
+                pair_places(pamh, &axes, &feet, normals)
+                    .into_iter()
+                    .filter(|&pq| test.passes(pq)),
+            );
             for pq in places {
-                let o = y * pq[0] + z * pq[1] + x * (feet[0].dot(&x) - plane_x);
+                let o = y * pq[0] + z * pq[1] + x * o_x;
                 out.push(Isometry3::from_parts(Translation3::from(o), rot));
             }
         }

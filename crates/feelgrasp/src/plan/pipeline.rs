@@ -308,7 +308,10 @@ pub fn plan(a: &Analysis, gripper: Gripper, cfg: &PlanConfig) -> Result<Plan> {
         .iter()
         .map(|(a, b)| (a.as_str(), b.as_str()))
         .collect();
-    let clearance = HandClearance::with_allowed(hand, &pairs)?;
+    // The search tests the palm against the table on every palm pose,
+    // before the inverse kinematics, at the strictest height the later
+    // stages ask for (plan::search): they leave the palm out.
+    let clearance = HandClearance::with_allowed(hand, &pairs)?.with_rigid_links_on_table_checked();
     let closing = match gripper {
         Gripper::Pamh(_) => None,
         Gripper::Model(h) => Some(ClosingHand::new(h, a, &on_table)?),

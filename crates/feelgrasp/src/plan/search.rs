@@ -8,7 +8,7 @@ use std::time::Instant;
 use nalgebra::{Isometry3, Vector3};
 use rayon::prelude::*;
 
-use super::approach::approach;
+use super::approach::{approach, TABLE_CLEARANCE};
 use super::candidates::{in_region, Candidate};
 use super::closing::{ClosingHand, Placement};
 use super::config::PlanConfig;
@@ -30,6 +30,7 @@ use super::Gripper;
 use crate::goal::Goal;
 use crate::hand::clearance::HandClearance;
 use crate::hand::model::HandModel;
+use crate::hand::skin::skin_below_table;
 use crate::hand::workspace::Workspace;
 use crate::object::queries::MeshQuery;
 use crate::object::Analysis;
@@ -466,6 +467,22 @@ fn try_assignment(
                     continue;
                 }
             };
+            // The taxels' skin is solid too (hand::skin): at the grasp and
+            // the preshape no plate may reach into the table.
+            let skin_in_table = timed(&mut n[CLEAR], || -> Result<bool> {
+                for q in [&cf.joints, &preshape] {
+                    if skin_below_table(hand, q, &cf.palm, &ctx.on_table)?.is_some() {
+                        return Ok(true);
+                    }
+                }
+                Ok(false)
+            })?;
+            if skin_in_table {
+                n[CLEAR]
+                    .reasons
+                    .add("a taxel's skin would reach into the table");
+                continue;
+            }
             n[CLEAR].output += 1;
             n[FORCES].input += 1;
             let f = match &made {
@@ -613,18 +630,19 @@ fn pose_chunk(
             .collect()
     });
     // The palm and the links bolted to it are placed by the palm pose
-    // alone: the clearance stage's table test on them, before the inverse
-    // kinematics (the clearance would refuse the same configurations).
+    // alone: the table test on them, before the inverse kinematics, at the
+    // strictest height the later stages ask for (the approach's
+    // TABLE_CLEARANCE, less the penetration tolerance); they would refuse
+    // the same configurations, and the clearance leaves these links out
+    // (HandClearance::with_rigid_links_on_table_checked, plan::pipeline).
     let mut in_table = 0;
     let mut kept = Vec::with_capacity(poses.len());
+    let allowed = ctx.cfg.penetration_tolerance - TABLE_CLEARANCE;
     timed(&mut n[WORKSPACE], || -> Result<()> {
         for s in poses {
-            let clear = matches!(s, Seed::Closing(_))
-                || ctx.clearance.rigid_clear_of_table(
-                    s.palm(),
-                    &ctx.on_table,
-                    ctx.cfg.penetration_tolerance,
-                )?;
+            let clear = ctx
+                .clearance
+                .rigid_clear_of_table(s.palm(), &ctx.on_table, allowed)?;
             if clear {
                 kept.push(s);
             } else {

@@ -199,6 +199,10 @@ pub struct HandClearance {
     /// fixed), with their poses in the root's frame: where they are does
     /// not depend on the joints.
     rigid: Vec<(usize, Isometry3<f64>)>,
+    /// Whether the table tests ([`HandClearance::verdict`],
+    /// [`HandClearance::clear_of_table`]) leave out the rigid links: set
+    /// by [`HandClearance::with_rigid_links_on_table_checked`].
+    rigid_checked: bool,
 }
 
 /// Whether every joint between `link` and the root is fixed.
@@ -277,6 +281,7 @@ impl HandClearance {
         Ok(HandClearance {
             hand: hand.clone(),
             rigid,
+            rigid_checked: false,
             names: hand
                 .links
                 .iter()
@@ -431,6 +436,9 @@ impl HandClearance {
             let inv = r.inverse();
             let (origin, up) = (inv.translation.vector, inv.rotation * Vector3::z());
             for (l, shapes) in self.shapes.iter().enumerate() {
+                if self.skips_on_table(l) {
+                    continue;
+                }
                 for s in shapes {
                     if table_separation(&poses[l], s, &origin, &up)?.signed_distance < -tolerance {
                         return Ok(Some(PairClass::HandTable));
@@ -468,11 +476,28 @@ impl HandClearance {
 }
 
 impl HandClearance {
+    /// The same hand for a caller that has run
+    /// [`HandClearance::rigid_clear_of_table`] on every palm pose it will
+    /// ask about, at the strictest height it will ask for: the table tests
+    /// of [`HandClearance::verdict`] and [`HandClearance::clear_of_table`]
+    /// then leave out the links fixed to the root, whose answer it knows
+    /// (the planner: the palm plate's support point costs a pass over its
+    /// vertices on every test). The other tests are unchanged.
+    pub fn with_rigid_links_on_table_checked(mut self) -> HandClearance {
+        self.rigid_checked = true;
+        self
+    }
+
+    fn skips_on_table(&self, link: usize) -> bool {
+        self.rigid_checked && self.rigid.iter().any(|(l, _)| *l == link)
+    }
+
     /// Whether the links fixed to the root (the palm and what is bolted to
-    /// it) stay clear of the table, within `tolerance` (m) of penetration,
-    /// with the palm at `palm_pose` (object frame): the verdict's table
-    /// test on the links whose place needs no joint angles, so a planner
-    /// can run it before the inverse kinematics.
+    /// it) stay clear of the table, within `tolerance` (m) of penetration
+    /// (a negative `tolerance` asks for that much height above it), with
+    /// the palm at `palm_pose` (object frame): the verdict's table test on
+    /// the links whose place needs no joint angles, so a planner can run it
+    /// before the inverse kinematics.
     pub fn rigid_clear_of_table(
         &self,
         palm_pose: &Isometry3<f64>,
@@ -511,6 +536,9 @@ impl HandClearance {
         let inv = resting_pose.inverse();
         let (origin, up) = (inv.translation.vector, inv.rotation * Vector3::z());
         for (l, shapes) in self.shapes.iter().enumerate() {
+            if self.skips_on_table(l) {
+                continue;
+            }
             let w = palm_pose * poses[l];
             for s in shapes {
                 if table_separation(&w, s, &origin, &up)?.signed_distance < height {

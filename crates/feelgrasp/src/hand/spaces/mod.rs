@@ -7,5 +7,6 @@ pub mod collision;
 pub mod link_object;
 pub mod penetration;
 pub mod segment_mesh;
+pub mod skin;
 pub mod voxel;
 pub mod workspace;
