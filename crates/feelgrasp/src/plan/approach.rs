@@ -79,8 +79,19 @@ pub fn approach(
     if !clear.links_clear_of_object(&c.joints, &c.palm, object, &touching, OBJECT_CLEARANCE)? {
         return Ok(Err("a link without a contact is within 1 mm of the object"));
     }
+    let at_grasp = hand.link_poses(&c.joints)?;
     for share in OPENINGS {
         let open = open_hand(hand, &c.joints, share)?;
+        // The links the closing does not move (the palm, the digits on
+        // unchanged joints) are where the grasp has them, which the
+        // clearance stage and the tests above cleared at the same
+        // tolerances: the path is checked for the links that move.
+        let moving: Vec<bool> = hand
+            .link_poses(&open)?
+            .iter()
+            .zip(&at_grasp)
+            .map(|(a, b)| a != b)
+            .collect();
         let mut clear_path = true;
         for t in PATH {
             let q: Vec<f64> = open
@@ -88,7 +99,10 @@ pub fn approach(
                 .zip(&c.joints)
                 .map(|(a, b)| a + t * (b - a))
                 .collect();
-            if clear.verdict(&q, &scene, tolerance)?.is_some() {
+            if clear
+                .verdict_of_links(&q, &scene, tolerance, &moving)?
+                .is_some()
+            {
                 clear_path = false;
                 break;
             }

@@ -126,6 +126,33 @@ pub struct LinkShape {
     pub(crate) shape: SharedShape,
     /// Core segment ends and radius, for capsules and balls.
     pub(crate) core: Option<(Vector3<f64>, Vector3<f64>, f64)>,
+    /// The shape's bounding ball in the link frame: centre and radius
+    /// (computed once: for a hull it is a pass over its vertices).
+    pub(crate) ball: (Vector3<f64>, f64),
+    /// The shape's bounding box in its own frame (after `local`): lowest
+    /// and highest corners.
+    pub(crate) aabb: (Vector3<f64>, Vector3<f64>),
+}
+
+impl LinkShape {
+    /// The shape `shape` at `local` in its link's frame, with its core.
+    pub(crate) fn new(
+        local: Isometry3<f64>,
+        shape: SharedShape,
+        core: Option<(Vector3<f64>, Vector3<f64>, f64)>,
+    ) -> LinkShape {
+        let b = shape.0.compute_local_bounding_sphere();
+        let centre = (local * Point3::new(b.center.x, b.center.y, b.center.z)).coords;
+        let bb = shape.0.compute_local_aabb();
+        let v = |p: Vector| Vector3::new(p.x, p.y, p.z);
+        LinkShape {
+            local,
+            shape,
+            core,
+            ball: (centre, b.radius),
+            aabb: (v(bb.mins), v(bb.maxs)),
+        }
+    }
 }
 
 impl std::fmt::Debug for LinkShape {
@@ -148,11 +175,11 @@ pub fn prepare_shape(link: &str, s: &Shape) -> Result<LinkShape> {
             if !(finite(a) && finite(b) && radius.is_finite() && *radius > 0.0) {
                 return Err(bad("capsule with non-finite ends or a non-positive radius"));
             }
-            LinkShape {
-                local: Isometry3::identity(),
-                shape: SharedShape::new(Capsule::new(pv(a), pv(b), *radius)),
-                core: Some((*a, *b, *radius)),
-            }
+            LinkShape::new(
+                Isometry3::identity(),
+                SharedShape::new(Capsule::new(pv(a), pv(b), *radius)),
+                Some((*a, *b, *radius)),
+            )
         }
         Shape::Sphere { center, radius } => {
             if !(finite(center) && radius.is_finite() && *radius > 0.0) {
@@ -160,11 +187,11 @@ pub fn prepare_shape(link: &str, s: &Shape) -> Result<LinkShape> {
                     "sphere with a non-finite centre or a non-positive radius",
                 ));
             }
-            LinkShape {
-                local: Isometry3::translation(center.x, center.y, center.z),
-                shape: SharedShape::new(Ball::new(*radius)),
-                core: Some((*center, *center, *radius)),
-            }
+            LinkShape::new(
+                Isometry3::translation(center.x, center.y, center.z),
+                SharedShape::new(Ball::new(*radius)),
+                Some((*center, *center, *radius)),
+            )
         }
         Shape::Cuboid { pose, half_extents } => {
             if !(finite_pose(pose) && finite(half_extents) && half_extents.iter().all(|h| *h > 0.0))
@@ -188,11 +215,7 @@ pub fn prepare_shape(link: &str, s: &Shape) -> Result<LinkShape> {
             .ok()
             .flatten()
             .ok_or_else(|| bad("box that parry cannot build"))?;
-            LinkShape {
-                local: *pose,
-                shape: SharedShape::new(hull),
-                core: None,
-            }
+            LinkShape::new(*pose, SharedShape::new(hull), None)
         }
         Shape::Cylinder {
             pose,
@@ -210,11 +233,11 @@ pub fn prepare_shape(link: &str, s: &Shape) -> Result<LinkShape> {
                 ));
             }
             // parry's cylinders lie along y; turn y onto the URDF z axis.
-            LinkShape {
-                local: pose * Isometry3::rotation(Vector3::x() * std::f64::consts::FRAC_PI_2),
-                shape: SharedShape::new(Cylinder::new(*half_length, *radius)),
-                core: None,
-            }
+            LinkShape::new(
+                pose * Isometry3::rotation(Vector3::x() * std::f64::consts::FRAC_PI_2),
+                SharedShape::new(Cylinder::new(*half_length, *radius)),
+                None,
+            )
         }
         Shape::Hull {
             vertices,
@@ -237,11 +260,7 @@ pub fn prepare_shape(link: &str, s: &Shape) -> Result<LinkShape> {
             .ok()
             .flatten()
             .ok_or_else(|| bad("convex hull that is flat or not convex"))?;
-            LinkShape {
-                local: Isometry3::identity(),
-                shape: SharedShape::new(hull),
-                core: None,
-            }
+            LinkShape::new(Isometry3::identity(), SharedShape::new(hull), None)
         }
         Shape::Mesh { filename, .. } => {
             return Err(HandError::Unsupported(format!(

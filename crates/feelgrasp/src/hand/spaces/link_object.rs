@@ -232,9 +232,8 @@ pub(crate) fn object_penetrates(
     // A quick way out: the shape's bounding ball (centre `c`, radius `R`)
     // farther than `R` (and the margin, for a negative `tol`) from the
     // surface, with its centre outside, keeps the whole shape out.
-    let ball = s.shape.0.compute_local_bounding_sphere();
-    let c = (w * s.local * Point3::from(nv(ball.center))).coords;
-    let reach = ball.radius + (-tol).max(0.0);
+    let c = (w * Point3::from(s.ball.0)).coords;
+    let reach = s.ball.1 + (-tol).max(0.0);
     if !crate::hand::segment_mesh::segment_mesh_within(mesh, &c, &c, reach) && !inside(mesh, &c) {
         return Ok(false);
     }

@@ -36,8 +36,14 @@ pub(crate) fn links_penetrate(
                 shrunk(wb, y),
             ) {
                 (true, true, _, _) => shape_separation(wa, x, wb, y)?.signed_distance < -tol,
-                (true, false, Some(cap), _) => intersects(&cap, &to_pose(&(wb * y.local)), y)?,
-                (false, true, _, Some(cap)) => intersects(&cap, &to_pose(&(wa * x.local)), x)?,
+                (true, false, Some(cap), _) => {
+                    reaches_box(wa, x, wb, y, tol)
+                        && intersects(&cap, &to_pose(&(wb * y.local)), y)?
+                }
+                (false, true, _, Some(cap)) => {
+                    reaches_box(wb, y, wa, x, tol)
+                        && intersects(&cap, &to_pose(&(wa * x.local)), x)?
+                }
                 _ => shape_separation(wa, x, wb, y)?.signed_distance < -tol,
             };
             if hit {
@@ -46,6 +52,30 @@ pub(crate) fn links_penetrate(
         }
     }
     Ok(false)
+}
+
+/// Whether the core of capsule `c` (at `wc`), grown by its radius less
+/// `tol`, may reach shape `s` (at `ws`): not when both core ends lie
+/// beyond one face of the shape's bounding box by more than that radius
+/// (a separating axis). A cheap necessary condition for the shrunk
+/// capsule to meet `s`, which spares parry's intersection test (a
+/// support-point search over a hull's vertices) for the digits above the
+/// palm plate.
+fn reaches_box(
+    wc: &Isometry3<f64>,
+    c: &LinkShape,
+    ws: &Isometry3<f64>,
+    s: &LinkShape,
+    tol: f64,
+) -> bool {
+    let Some((a, b, r)) = c.core else {
+        return true;
+    };
+    let to_shape = (ws * s.local).inverse() * wc;
+    let (pa, pb) = (to_shape * Point3::from(a), to_shape * Point3::from(b));
+    let grow = r - tol;
+    let (lo, hi) = &s.aabb;
+    (0..3).all(|k| pa[k].min(pb[k]) <= hi[k] + grow && pa[k].max(pb[k]) >= lo[k] - grow)
 }
 
 /// Whether the capsule `cap` (world frame) meets shape `s` at `pose`.
