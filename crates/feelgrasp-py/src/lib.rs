@@ -1,9 +1,9 @@
 //! Python bindings of feelgrasp (`import feelgrasp`), built with maturin:
-//! the restraint analysis ([`quality`]), the object description
-//! ([`object`]), the hand ([`hand`]), and the planner and the feeling
-//! ([`plan`]). Numbers come in as numpy arrays and go out as the CLI's
-//! JSON would, lists of floats as numpy arrays ([`convert`]); bad input is
-//! a `ValueError` naming the argument ([`args`], [`errors`]).
+//! the restraint analysis (`quality`), the object description
+//! (`object`), the hand (`hand`), and the planner and the feeling
+//! (`plan`). Numbers come in as numpy arrays and go out as the CLI's
+//! JSON would, lists of floats as numpy arrays (`convert`); bad input is
+//! a `ValueError` naming the argument (`args`, `errors`).
 //!
 //! The functions that take meshes are wrapped in Python
 //! (`python/feelgrasp/__init__.py`), which also accepts trimesh meshes.

@@ -89,7 +89,7 @@ pub use crate::hand::skin::SKIN_PLATE;
 /// [`crate::hand::model::Taxel`], in the frame the taxel readings use,
 /// [`crate::hand::model::Taxel::frame`]), [`SKIN_PLATE`] thick, massless.
 /// The PAMH's planar arrays stand off its round digits at their sides, so
-/// a grasp executed against the skin ([`crate::feel::execute`]) touches
+/// a grasp executed against the skin ([`fn@crate::feel::execute`]) touches
 /// the object with these plates before the digit itself.
 pub fn skin_geoms(hand: &HandModel, link: usize) -> String {
     let mut s = String::new();

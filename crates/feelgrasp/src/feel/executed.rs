@@ -8,7 +8,7 @@
 //!   ([`super::Execution::joints`]);
 //! - `contacts` are the contacts made: one per finger and link whose taxels
 //!   read a force, the force-weighted mean of the points and inward normals
-//!   the lit taxels imply (object frame, as [`super::equilibrium`] takes
+//!   the lit taxels imply (object frame, as [`fn@super::equilibrium`] takes
 //!   them), with the link point in the link frame;
 //! - the joint torques (and the squeeze, at `feel_scale` 1) are what the
 //!   force servo applies: `tau = sum_t J_t^T f_t` over the lit taxels, `J_t`

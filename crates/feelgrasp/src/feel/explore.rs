@@ -107,7 +107,7 @@ pub struct ExploreStep {
     /// How many of them lie outside every region felt before.
     pub new_contacts: usize,
     /// Whether the contacts made leave the object where it rests (the
-    /// `feel` goal's test on them, [`super::equilibrium`]).
+    /// `feel` goal's test on them, [`fn@super::equilibrium`]).
     pub equilibrium: Option<Equilibrium>,
 }
 

@@ -7,11 +7,11 @@
 //!   skin over it (a linear elastic skin, noise and a threshold), and the
 //!   contact point and normal it implies in the palm and object frames.
 
-//! - [`execute`]: a planned grasp carried out against the object's mesh:
+//! - [`mod@execute`]: a planned grasp carried out against the object's mesh:
 //!   guarded closing from the preshape, then the force servo on the taxels;
-//! - [`equilibrium`]: whether the contacts a grasp made leave the object
+//! - [`mod@equilibrium`]: whether the contacts a grasp made leave the object
 //!   where it rests (the `feel` goal's test on them);
-//! - [`explore`]: repeated grasps, each next one where nothing was felt yet;
+//! - [`mod@explore`]: repeated grasps, each next one where nothing was felt yet;
 //! - [`executed`]: the executed grasps in the plan's schema, for the
 //!   validation's MuJoCo check;
 //! - [`learn`]: what the contacts say about the object (centre, axes,

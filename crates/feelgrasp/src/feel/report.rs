@@ -1,6 +1,6 @@
 //! What an exploration by touch found, as `feelgrasp feel --json` prints
 //! it, `feel.json` holds and the Python package's `feel` returns: the
-//! grasps carried out (from [`feel::explore`](crate::feel::explore)), what
+//! grasps carried out (from [`feel::explore`](fn@crate::feel::explore)), what
 //! their contacts say about the object ([`feel::learn`](crate::feel::learn))
 //! and that estimate against the truth from the mesh.
 

@@ -51,7 +51,7 @@ pub fn open_hand(hand: &HandModel, q: &[f64], share: f64) -> Result<Vec<f64>> {
     Ok(out)
 }
 
-/// The first preshape of [`OPENINGS`] whose closing path to configuration
+/// The first preshape of `OPENINGS` whose closing path to configuration
 /// `c` is clear, or why none is; `c` must have passed the clearance stage
 /// ([`super::grasp_check::clearance_fault`]) at `tolerance`.
 pub fn approach(

@@ -21,7 +21,7 @@
 //!   flexing joint runs from its lower limit (open) toward its upper limit.
 //!   Each finger closes on its own by conservative advancement (Mirtich,
 //!   1996): a step moves no point of the finger farther than its distance
-//!   from the object, so nothing thicker than [`MIN_STEP`] is passed
+//!   from the object, so nothing thicker than `MIN_STEP` is passed
 //!   through; the touch is then found to a micrometre by bisection. The
 //!   contact is the closest pair of points between the touching link and
 //!   the mesh, with the direction between them as its inward normal.

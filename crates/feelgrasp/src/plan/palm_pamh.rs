@@ -20,7 +20,7 @@
 //!   `y` (for each tilt of the normal about the digit's core), and each
 //!   digit's touch a height ([`super::palm_thumb::thumb_pad_places`]);
 //! - solved for the opposed pair, the thumb's cap left free (a cap touches
-//!   at any tilt): the two fingers' circles ([`pair_places`]).
+//!   at any tilt): the two fingers' circles (`pair_places`).
 //!
 //! At each pose each finger's touch is then solved in closed form (which
 //! also checks the joint limits): [`Pamh::ik_pad_face`] (a pad anywhere on

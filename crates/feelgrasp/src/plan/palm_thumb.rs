@@ -12,7 +12,7 @@
 //!   its foot `f = p - r n` in that plane, and the normal `n` in it too
 //!   but for the turn of the round digit's side about its core (up to the
 //!   pad's half width over the radius, about 60 degrees on the PAMH). For
-//!   each tilt of [`THUMB_TILTS`], `n . t(psi) = sin(tilt)` (`t` the
+//!   each tilt of `THUMB_TILTS`, `n . t(psi) = sin(tilt)` (`t` the
 //!   track's tangent) gives psi, and the foot in the plane at psi, `f_y =
 //!   f_x tan(psi)` with `f_x` fixed and `f_y = y.f - o_y`, gives `o_y`.
 //! - **Each digit's touch gives heights.** Each digit then moves in a
@@ -24,7 +24,7 @@
 //!   on the palm, must be `L2` from it: two heights `o_z` for each `s`
 //!   (a quarter, half and three quarters of `L3`). A fingertip cap is the
 //!   same with `s = L3` and `e` the normal, or turned from it by
-//!   [`CAP_TURNS`]; a digit-2 pad puts joint 2 itself at `f - s e`, which
+//!   `CAP_TURNS`; a digit-2 pad puts joint 2 itself at `f - s e`, which
 //!   fixes `s` and the height.
 //! - **Cheap tests keep the heights worth the closed form.** A height is
 //!   kept when the digit that made it is within its joint limits there and

@@ -141,7 +141,7 @@ impl Gpis {
 /// process was observed, not on what it saw (nor on the prior's mean), so
 /// it needs only the contacts' places (Rasmussen and Williams, Gaussian
 /// Processes for Machine Learning, 2006, eq. 2.26). What the variance
-/// strategy of [`crate::feel::explore`] asks of the felt contacts.
+/// strategy of [`fn@crate::feel::explore`] asks of the felt contacts.
 pub struct Uncertainty {
     inputs: Vec<Vector3<f64>>,
     chol: Cholesky<f64, Dyn>,

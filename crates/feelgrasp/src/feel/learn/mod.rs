@@ -2,7 +2,7 @@
 //! (points and inward normals, object frame; [`super::ExploreStep::contacts`])
 //! an estimate of the object's centre, principal axes, extents, gross class
 //! (round, elongated or flat), whether it has a hole, and its surface, each
-//! with an uncertainty. The object's mesh is not used; [`compare`] sets the
+//! with an uncertainty. The object's mesh is not used; [`fn@compare`] sets the
 //! estimate beside the truth computed from it.
 //!
 //! - [`superquadric`]: a superquadric fitted by Levenberg-Marquardt (Solina

@@ -228,7 +228,7 @@ pub fn hand_grasp_forces_cases(
 ///
 /// The cases' programs differ only in the equilibrium's right-hand side,
 /// so their solvers are set up once: the small dense solver
-/// ([`SmallSocp`]: equalities eliminated, the null space and the reduced
+/// (`SmallSocp`: equalities eliminated, the null space and the reduced
 /// matrix built for the first case), and clarabel, when the small solver
 /// gives no answer, set up (equilibration, ordering, symbolic
 /// factorisation) the first time and for later cases only given the new

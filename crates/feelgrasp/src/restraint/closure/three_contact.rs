@@ -457,7 +457,7 @@ const CONFIRM_TOL: f64 = 1e-10;
 /// Whether `forces` are an internal force of `contacts` that squeezes every
 /// contact strictly inside its pyramid of `edges` edges, checked without the
 /// wedge construction: `|sum f_i|` and `|sum (p_i - c) x f_i|` (about the
-/// centroid `c`) at most [`CONFIRM_TOL`] times the largest force (times the
+/// centroid `c`) at most `CONFIRM_TOL` times the largest force (times the
 /// largest `|p_i - c|`), and each force at a distance of more than
 /// `CONFIRM_TOL` times the largest force inside every side of its pyramid,
 /// the side through edges `e_k, e_k+1` (DESIGN conventions) having inward
