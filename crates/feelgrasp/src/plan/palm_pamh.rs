@@ -30,7 +30,7 @@ use nalgebra::{
     Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
 };
 
-use super::palm_thumb::{thumb_pad_places, DigitTest, PalmAxes};
+use super::palm_thumb::{thumb_pad_places, DigitTest, PalmAxes, PAD_PLACES};
 use super::touch::{Configuration, Touch};
 use crate::hand::contact_point::SurfaceSpot;
 use crate::hand::ik_surface::{SurfaceAnswer, SurfaceRequest, SurfaceSolution};
@@ -44,10 +44,6 @@ pub const THUMB: usize = 0;
 const X_TURNS: [f64; 3] = [0.0, 0.35, -0.35];
 /// Turns of the palm in the fingers' plane (rad).
 const PLANE_TURNS: [f64; 5] = [0.0, 0.26, -0.26, 0.52, -0.52];
-/// Places of the feet along digit 3's pad (fractions of `L3`), for the
-/// pair's circles.
-const PAD_PLACES: [f64; 3] = [0.25, 0.5, 0.75];
-
 /// The two points where circles of radius `rad` about `a` and `b` (2-D
 /// coordinates) meet.
 fn circles_meet(a: [f64; 2], b: [f64; 2], rad: f64) -> Vec<[f64; 2]> {

@@ -62,8 +62,9 @@ pub struct PalmAxes {
 /// pad's half width over its radius (about 60 degrees on the PAMH).
 const THUMB_TILTS: [f64; 7] = [0.0, 0.35, -0.35, 0.7, -0.7, 1.0, -1.0];
 
-/// Places along digit 3's pad (fractions of `L3`).
-const PAD_PLACES: [f64; 3] = [0.25, 0.5, 0.75];
+/// Places along digit 3's pad (fractions of `L3`), for these heights and
+/// for the pair's circles of [`super::palm_pamh`].
+pub(super) const PAD_PLACES: [f64; 3] = [0.25, 0.5, 0.75];
 
 /// Turns (rad) of a fingertip cap's digit from the contact's normal at
 /// which its heights are tried (a cap touches with its digit anywhere
@@ -118,8 +119,9 @@ impl PlanarDigit {
     }
 
     /// The heights `o_z` at which this digit touches: digit 3's pad at the
-    /// [`PAD_PLACES`], the cap pushing along the digit, digit 2's pad;
-    /// each within the joint limits.
+    /// [`PAD_PLACES`], the cap with its digit along the normal or turned
+    /// from it by [`CAP_TURNS`], digit 2's pad; each within the joint
+    /// limits.
     fn heights(&self, l2: f64, l3: f64, limits: &Limits, out: &mut Vec<f64>) {
         let pad = self.pad_direction();
         let mut joint3 = |e: [f64; 2], s: f64| {
@@ -247,7 +249,7 @@ pub struct DigitTest {
     max_out: f64,
     joint2: [f64; 2],
     thumb_range: AngleRange,
-    /// psi's range as given.
+    /// psi's range as given (for the solved psi, not a direction).
     psi_range: [f64; 2],
     lengths: [f64; 2],
     limits: Limits,

@@ -106,13 +106,7 @@ impl StageTally {
 
     /// The finished stage.
     pub fn finish(self) -> StageReport {
-        let mut reasons: Vec<Reason> = self
-            .reasons
-            .into_iter()
-            .map(|(reason, count)| Reason { reason, count })
-            .collect();
-        reasons.sort_by(|a, b| b.count.cmp(&a.count).then(a.reason.cmp(&b.reason)));
-        reasons.truncate(8);
+        let reasons = ReasonCounts(self.reasons).commonest();
         StageReport {
             name: self.name,
             unit: self.unit,
@@ -133,7 +127,14 @@ pub struct ReasonCounts(pub BTreeMap<String, usize>);
 impl ReasonCounts {
     /// One item eliminated for `reason`.
     pub fn add(&mut self, reason: &str) {
-        *self.0.entry(reason.to_string()).or_insert(0) += 1;
+        self.add_many(reason, 1);
+    }
+
+    /// `n` items eliminated for `reason` (none recorded when `n` is 0).
+    pub fn add_many(&mut self, reason: &str, n: usize) {
+        if n > 0 {
+            *self.0.entry(reason.to_string()).or_insert(0) += n;
+        }
     }
 
     /// Adds another set of counts.
@@ -142,6 +143,19 @@ impl ReasonCounts {
             *self.0.entry(k).or_insert(0) += v;
         }
         self
+    }
+
+    /// The eight commonest reasons, most frequent first (ties in the
+    /// reasons' order), as a stage report lists them.
+    pub fn commonest(self) -> Vec<Reason> {
+        let mut reasons: Vec<Reason> = self
+            .0
+            .into_iter()
+            .map(|(reason, count)| Reason { reason, count })
+            .collect();
+        reasons.sort_by(|a, b| b.count.cmp(&a.count).then(a.reason.cmp(&b.reason)));
+        reasons.truncate(8);
+        reasons
     }
 
     /// All counts.

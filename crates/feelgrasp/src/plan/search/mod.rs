@@ -18,7 +18,7 @@ use super::grasp_check::{clearance_fault, load_cases, ForceOutcome, ForceSetting
 use super::palm_fit::{fit, Toucher};
 use super::palm_pamh::palm_poses;
 use super::ranking::ScoreTerms;
-use super::report::{Reason, ReasonCounts, StageReport};
+use super::report::{ReasonCounts, StageReport};
 use super::touch::{joint_term, Configuration};
 use super::tuples::Tuple;
 use super::Gripper;
@@ -290,14 +290,7 @@ pub fn search(
         .into_iter()
         .enumerate()
         .map(|(k, c)| {
-            let mut reasons: Vec<Reason> = c
-                .reasons
-                .0
-                .into_iter()
-                .map(|(reason, count)| Reason { reason, count })
-                .collect();
-            reasons.sort_by(|a, b| b.count.cmp(&a.count).then(a.reason.cmp(&b.reason)));
-            reasons.truncate(8);
+            let reasons = c.reasons.commonest();
             StageReport {
                 name: NAMES[k].0,
                 unit: NAMES[k].1,

@@ -152,21 +152,13 @@ pub(super) fn pose_chunk(
     })?;
     let poses = kept;
     n[WORKSPACE].output += poses.len();
-    for _ in 0..before - poses.len() - held - in_table {
-        n[WORKSPACE]
-            .reasons
-            .add("a contact outside its finger's workspace (eqs. 5-7)");
-    }
-    for _ in 0..held {
-        n[WORKSPACE]
-            .reasons
-            .add("the palm plate would hold the object");
-    }
-    for _ in 0..in_table {
-        n[WORKSPACE]
-            .reasons
-            .add("the palm would penetrate the table");
-    }
+    let reasons = &mut n[WORKSPACE].reasons;
+    reasons.add_many(
+        "a contact outside its finger's workspace (eqs. 5-7)",
+        before - poses.len() - held - in_table,
+    );
+    reasons.add_many("the palm plate would hold the object", held);
+    reasons.add_many("the palm would penetrate the table", in_table);
     n[CSPACE].input += poses.len();
     let pairs: Vec<usize> = timed(&mut n[CSPACE], || {
         poses
